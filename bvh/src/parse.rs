@@ -1,0 +1,470 @@
+//! The BVH parser: hierarchy, then motion, with every error located at a line and column.
+//!
+//! Accepts what real exporters write: any channel order and count (0–6) on any joint, channel
+//! names and keywords in any case, several `ROOT`s, `End Site` with or without a name, names
+//! glued to braces (`ROOT Hips{`), CRLF/LF/CR line endings, tabs, a UTF-8 byte-order mark, no
+//! trailing newline, `Frame Time:0.03` without a space, and scientific notation. The declared
+//! `Frames:` count is checked against the data but never used to size an allocation.
+
+use crate::channel::Channel;
+use crate::error::ParseError;
+use crate::lexer::{Lexer, Token};
+use crate::motion::Motion;
+use crate::skeleton::{Joint, JointKind, Skeleton};
+use crate::Bvh;
+use glam::DVec3;
+
+/// How to treat a `Frames:` count that disagrees with the motion lines that follow.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum FrameCount {
+    /// A count that differs from the data is an error (the default).
+    #[default]
+    Strict,
+    /// Keep every complete frame the file holds, whatever `Frames:` says.
+    FromData,
+}
+
+/// Options for [`parse`].
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ParseOptions {
+    /// What to do when `Frames:` disagrees with the data.
+    pub frame_count: FrameCount,
+}
+
+/// The most channels one joint may declare (three positions and three rotations).
+pub const MAX_CHANNELS_PER_JOINT: usize = 6;
+
+/// Parses BVH text. `source_name` is used in error messages (usually the file path).
+///
+/// ```
+/// let text = "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 3 Zrotation Xrotation Yrotation\n \
+///             End Site\n {\n  OFFSET 0 1 0\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.5\n10 20 30\n";
+/// let bvh = mocapsim_bvh::parse(text.as_bytes(), "inline.bvh", Default::default()).unwrap();
+/// assert_eq!(bvh.motion.frame_count(), 1);
+/// let err = mocapsim_bvh::parse(b"HIERARCHY\nJOINT x", "bad.bvh", Default::default()).unwrap_err();
+/// assert_eq!(err.to_string(), "bad.bvh:2:1: expected ROOT, found `JOINT`");
+/// ```
+pub fn parse(text: &[u8], source_name: &str, options: ParseOptions) -> Result<Bvh, ParseError> {
+    let text = text.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(text);
+    let mut parser = Parser { lx: Lexer::new(text), source: source_name, joints: Vec::new(), next_column: 0 };
+    let skeleton = parser.hierarchy()?;
+    let motion = parser.motion(skeleton.channel_count(), options)?;
+    Ok(Bvh { skeleton, motion })
+}
+
+struct Parser<'a, 's> {
+    lx: Lexer<'a>,
+    source: &'s str,
+    joints: Vec<Joint>,
+    next_column: usize,
+}
+
+/// How a token is shown in an error message.
+fn describe(token: Option<&Token<'_>>, at_end: &str) -> String {
+    match token {
+        None => at_end.to_string(),
+        Some(t) => {
+            let s = t.as_str();
+            let shown: String = s.chars().take(40).collect();
+            if shown.len() < s.len() { format!("`{shown}…`") } else { format!("`{shown}`") }
+        }
+    }
+}
+
+impl<'a> Parser<'a, '_> {
+    fn error_at(&self, line: usize, column: usize, expected: impl Into<String>, found: impl Into<String>) -> ParseError {
+        ParseError {
+            source_name: self.source.to_string(),
+            line,
+            column,
+            expected: expected.into(),
+            found: found.into(),
+        }
+    }
+
+    /// An error at `token`, or at the cursor when there is none.
+    fn error(&self, token: Option<&Token<'_>>, expected: impl Into<String>) -> ParseError {
+        let (line, column) = token.map_or((self.lx.line(), self.lx.column()), |t| (t.line, t.column));
+        self.error_at(line, column, expected, describe(token, "end of file"))
+    }
+
+    fn next(&mut self) -> Option<Token<'a>> {
+        self.lx.next_token()
+    }
+
+    fn expect_keyword(&mut self, keyword: &str) -> Result<Token<'a>, ParseError> {
+        match self.next() {
+            Some(t) if t.is(keyword) => Ok(t),
+            other => Err(self.error(other.as_ref(), keyword)),
+        }
+    }
+
+    fn number(&self, token: Option<Token<'_>>, what: &str) -> Result<f64, ParseError> {
+        let t = token.ok_or_else(|| self.error(None, what))?;
+        parse_f64(t.text).ok_or_else(|| self.error(Some(&t), what))
+    }
+
+    fn hierarchy(&mut self) -> Result<Skeleton, ParseError> {
+        self.expect_keyword("HIERARCHY")?;
+        let first = self.next();
+        match first {
+            Some(t) if t.is("ROOT") => self.joint(JointKind::Root, None)?,
+            other => return Err(self.error(other.as_ref(), "ROOT")),
+        }
+        loop {
+            match self.next() {
+                Some(t) if t.is("ROOT") => self.joint(JointKind::Root, None)?,
+                Some(t) if t.is("MOTION") => break,
+                other => return Err(self.error(other.as_ref(), "ROOT or MOTION")),
+            }
+        }
+        let joints = std::mem::take(&mut self.joints);
+        Skeleton::new(joints).map_err(|msg| self.error_at(self.lx.line(), self.lx.column(), "a consistent hierarchy", msg))
+    }
+
+    /// The name tokens on the rest of the current line, up to an opening brace.
+    fn name_on_line(&mut self) -> String {
+        let mut parts: Vec<String> = Vec::new();
+        loop {
+            let mut probe = self.lx.clone();
+            match probe.next_on_line() {
+                Some(t) if t.text != b"{" => {
+                    parts.push(t.as_str().into_owned());
+                    self.lx = probe;
+                }
+                _ => break,
+            }
+        }
+        parts.join(" ")
+    }
+
+    fn open_brace(&mut self) -> Result<(), ParseError> {
+        match self.next() {
+            Some(t) if t.text == b"{" => Ok(()),
+            other => Err(self.error(other.as_ref(), "`{`")),
+        }
+    }
+
+    fn offset(&mut self) -> Result<DVec3, ParseError> {
+        let mut v = [0.0; 3];
+        for (k, slot) in v.iter_mut().enumerate() {
+            let what = format!("OFFSET value {} of 3 (a number)", k + 1);
+            let t = self.next();
+            *slot = self.number(t, &what)?;
+        }
+        Ok(DVec3::from_array(v))
+    }
+
+    fn channels(&mut self) -> Result<Vec<Channel>, ParseError> {
+        let count_token = self.next();
+        let count = count_token
+            .and_then(|t| std::str::from_utf8(t.text).ok()?.parse::<usize>().ok())
+            .filter(|&n| n <= MAX_CHANNELS_PER_JOINT)
+            .ok_or_else(|| self.error(count_token.as_ref(), "a channel count from 0 to 6"))?;
+        let mut channels: Vec<Channel> = Vec::with_capacity(count);
+        for k in 0..count {
+            let t = self.next();
+            let expected = format!("channel {} of {count} (Xposition … Zrotation)", k + 1);
+            let channel = t
+                .and_then(|t| std::str::from_utf8(t.text).ok()?.parse::<Channel>().ok())
+                .ok_or_else(|| self.error(t.as_ref(), expected))?;
+            if channels.contains(&channel) {
+                return Err(self.error(t.as_ref(), format!("a channel not already listed for this joint ({channel} is repeated)")));
+            }
+            channels.push(channel);
+        }
+        Ok(channels)
+    }
+
+    /// Parses a ROOT or JOINT block; the keyword is already consumed.
+    fn joint(&mut self, kind: JointKind, parent: Option<usize>) -> Result<(), ParseError> {
+        let name_line = self.lx.line();
+        let name_column = self.lx.column();
+        let name = self.name_on_line();
+        if name.is_empty() {
+            let found = self.lx.clone().next_on_line();
+            return Err(self.error_at(name_line, name_column, "a joint name", describe(found.as_ref(), "end of line")));
+        }
+        self.open_brace()?;
+        let index = self.joints.len();
+        self.joints.push(Joint { name, kind, parent, offset: DVec3::ZERO, channels: Vec::new(), first_channel: self.next_column });
+        let mut have_offset = false;
+        let mut have_channels = false;
+        let mut have_children = false;
+        loop {
+            let t = self.next();
+            match t {
+                Some(t) if t.is("OFFSET") => {
+                    if have_offset {
+                        return Err(self.error(Some(&t), "one OFFSET per joint"));
+                    }
+                    self.joints[index].offset = self.offset()?;
+                    have_offset = true;
+                }
+                Some(t) if t.is("CHANNELS") => {
+                    if have_channels {
+                        return Err(self.error(Some(&t), "one CHANNELS line per joint"));
+                    }
+                    if have_children {
+                        return Err(self.error(Some(&t), "CHANNELS before the joint's children"));
+                    }
+                    let channels = self.channels()?;
+                    self.joints[index].first_channel = self.next_column;
+                    self.next_column += channels.len();
+                    self.joints[index].channels = channels;
+                    have_channels = true;
+                }
+                Some(t) if t.is("JOINT") => {
+                    if !have_channels {
+                        // A joint without CHANNELS is a joint without motion data: its columns are empty.
+                        self.joints[index].first_channel = self.next_column;
+                        have_channels = true;
+                    }
+                    have_children = true;
+                    self.joint(JointKind::Joint, Some(index))?;
+                }
+                Some(t) if t.is("End") => {
+                    match self.next() {
+                        Some(s) if s.is("Site") => {}
+                        other => return Err(self.error(other.as_ref(), "`Site` after `End`")),
+                    }
+                    if !have_channels {
+                        self.joints[index].first_channel = self.next_column;
+                        have_channels = true;
+                    }
+                    have_children = true;
+                    self.end_site(index)?;
+                }
+                Some(t) if t.text == b"}" => {
+                    if !have_offset {
+                        return Err(self.error(Some(&t), format!("OFFSET in joint `{}`", self.joints[index].name)));
+                    }
+                    if !have_channels {
+                        self.joints[index].first_channel = self.next_column;
+                    }
+                    return Ok(());
+                }
+                other => return Err(self.error(other.as_ref(), "OFFSET, CHANNELS, JOINT, End Site or `}`")),
+            }
+        }
+    }
+
+    /// Parses an End Site block; `End Site` is already consumed.
+    fn end_site(&mut self, parent: usize) -> Result<(), ParseError> {
+        let name = self.name_on_line();
+        self.open_brace()?;
+        self.expect_keyword("OFFSET")?;
+        let offset = self.offset()?;
+        match self.next() {
+            Some(t) if t.text == b"}" => {}
+            other => return Err(self.error(other.as_ref(), "`}` closing the End Site")),
+        }
+        self.joints.push(Joint {
+            name,
+            kind: JointKind::EndSite,
+            parent: Some(parent),
+            offset,
+            channels: Vec::new(),
+            first_channel: self.next_column,
+        });
+        Ok(())
+    }
+
+    /// Reads `Key:` followed by a value, accepting `Key:value` glued together.
+    fn keyed_value(&mut self, key: &str) -> Result<Token<'a>, ParseError> {
+        let t = self.next();
+        let Some(t) = t.filter(|t| t.text.len() >= key.len() && t.text[..key.len()].eq_ignore_ascii_case(key.as_bytes())) else {
+            return Err(self.error(t.as_ref(), format!("`{key}`")));
+        };
+        if t.text.len() > key.len() {
+            let rest = &t.text[key.len()..];
+            return Ok(Token { text: rest, line: t.line, column: t.column + key.len() });
+        }
+        self.next().ok_or_else(|| self.error(None, format!("a value after `{key}`")))
+    }
+
+    fn motion(&mut self, channels: usize, options: ParseOptions) -> Result<Motion, ParseError> {
+        let frames_token = self.keyed_value("Frames:")?;
+        let declared = std::str::from_utf8(frames_token.text)
+            .ok()
+            .and_then(|s| s.parse::<u64>().ok())
+            .ok_or_else(|| self.error(Some(&frames_token), "a whole number of frames after `Frames:`"))?;
+        let frames_line = frames_token.line;
+        match self.next() {
+            Some(t) if t.is("Frame") => {}
+            other => return Err(self.error(other.as_ref(), "`Frame Time:`")),
+        }
+        let time_token = self.keyed_value("Time:")?;
+        let frame_time = parse_f64(time_token.text)
+            .filter(|&t| t > 0.0)
+            .ok_or_else(|| self.error(Some(&time_token), "a positive frame time in seconds"))?;
+        if let Some(extra) = self.lx.next_on_line() {
+            return Err(self.error(Some(&extra), "end of line after the frame time"));
+        }
+        if channels == 0 {
+            return self.motion_without_channels(declared, frame_time);
+        }
+        // Never trust `Frames:` for sizing: each value needs at least two bytes of text.
+        let by_size = self.lx.remaining() / 2;
+        let capacity = usize::try_from(declared).unwrap_or(usize::MAX).saturating_mul(channels).min(by_size);
+        let mut values = Vec::with_capacity(capacity);
+        let mut frames: u64 = 0;
+        while self.lx.skip_empty_lines() {
+            if frames == declared && options.frame_count == FrameCount::Strict {
+                let t = self.lx.peek_token();
+                return Err(self.error(
+                    t.as_ref(),
+                    format!("end of file after {declared} frames (as `Frames:` on line {frames_line} says)"),
+                ));
+            }
+            let line = self.lx.line();
+            let mut count = 0;
+            while let Some(t) = self.lx.next_on_line() {
+                if count == channels {
+                    return Err(self.error(
+                        Some(&t),
+                        format!("end of frame {} after {channels} values", frames + 1),
+                    ));
+                }
+                values.push(self.number(Some(t), "a number")?);
+                count += 1;
+            }
+            if count < channels {
+                let column = self.lx.column();
+                return Err(self.error_at(
+                    line,
+                    column,
+                    format!("{channels} values in frame {}", frames + 1),
+                    format!("{count} values"),
+                ));
+            }
+            frames += 1;
+            self.lx.next_line();
+        }
+        if frames < declared && options.frame_count == FrameCount::Strict {
+            return Err(self.error_at(
+                self.lx.line(),
+                self.lx.column(),
+                format!("{declared} frames (as `Frames:` on line {frames_line} says)"),
+                format!("end of file after {frames} frames"),
+            ));
+        }
+        Ok(Motion::new(frame_time, channels, values).expect("every stored frame has exactly `channels` values"))
+    }
+
+    fn motion_without_channels(&mut self, declared: u64, frame_time: f64) -> Result<Motion, ParseError> {
+        if declared > 0 {
+            return Err(self.error_at(
+                self.lx.line(),
+                self.lx.column(),
+                "at least one CHANNELS declaration in a hierarchy that has frames",
+                "a hierarchy with no channels",
+            ));
+        }
+        if self.lx.skip_empty_lines() {
+            let t = self.lx.peek_token();
+            return Err(self.error(t.as_ref(), "end of file (the hierarchy has no channels)"));
+        }
+        Ok(Motion::without_channels(frame_time, 0))
+    }
+}
+
+/// Parses a finite decimal number (`12`, `-.5`, `1.42391e-05`); rejects `inf`, `nan` and
+/// anything that overflows.
+pub(crate) fn parse_f64(text: &[u8]) -> Option<f64> {
+    let first = *text.first()?;
+    if !(first.is_ascii_digit() || matches!(first, b'-' | b'+' | b'.')) {
+        return None;
+    }
+    let s = std::str::from_utf8(text).ok()?;
+    let v: f64 = s.parse().ok()?;
+    v.is_finite().then_some(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse_str(s: &str) -> Result<Bvh, ParseError> {
+        parse(s.as_bytes(), "t.bvh", ParseOptions::default())
+    }
+
+    const MINIMAL: &str = "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n\tJOINT Chest\n\t{\n\t\tOFFSET 0 5 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 3 0\n\t\t}\n\t}\n}\nMOTION\nFrames: 2\nFrame Time: 0.0083333\n1 2 3 4 5 6 7 8 9\n-1 -2 -3 -4 -5 -6 -7 -8 -9\n";
+
+    #[test]
+    fn minimal_file_parses() {
+        let b = parse_str(MINIMAL).unwrap();
+        assert_eq!(b.skeleton.len(), 3);
+        assert_eq!(b.skeleton.channel_count(), 9);
+        assert_eq!(b.motion.frame_count(), 2);
+        assert_eq!(b.motion.frame(1)[8], -9.0);
+        assert_eq!(b.skeleton.joint(1).first_channel, 6);
+        assert_eq!(b.skeleton.display_name(2), "Chest_End");
+    }
+
+    #[test]
+    fn glued_tokens_crlf_and_no_trailing_newline() {
+        let s = "HIERARCHY\r\nROOT Hips{\r\nOFFSET 0\t0 0\r\nCHANNELS 3 xrotation YROTATION Zrotation\r\nEnd Site Tip{OFFSET 1 0 0}}\r\nMOTION\r\nFrames:1\r\nFrame Time:0.03\r\n1e1 -.5 +2.5E-1";
+        let b = parse_str(s).unwrap();
+        assert_eq!(b.skeleton.joint(1).name, "Tip");
+        assert_eq!(b.motion.frame(0), &[10.0, -0.5, 0.25]);
+        assert_eq!(b.motion.frame_time(), 0.03);
+    }
+
+    #[test]
+    fn several_roots() {
+        let s = "HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 1 Xposition\n}\nROOT B\n{\nOFFSET 1 0 0\nCHANNELS 1 Yrotation\n}\nMOTION\nFrames: 1\nFrame Time: 1\n4 5\n";
+        let b = parse_str(s).unwrap();
+        assert_eq!(b.skeleton.roots().count(), 2);
+        assert_eq!(b.skeleton.joint(1).first_channel, 1);
+    }
+
+    fn err(s: &str) -> String {
+        parse_str(s).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn errors_name_line_column_expected_and_found() {
+        assert_eq!(err(""), "t.bvh:1:1: expected HIERARCHY, found end of file");
+        assert_eq!(err("0.5 1 2\n"), "t.bvh:1:1: expected HIERARCHY, found `0.5`");
+        let short_frame = MINIMAL.replace("-7 -8 -9", "-7 -8");
+        assert_eq!(err(&short_frame), "t.bvh:20:24: expected 9 values in frame 2, found 8 values");
+        let long_frame = MINIMAL.replace("-7 -8 -9", "-7 -8 -9 10");
+        assert_eq!(err(&long_frame), "t.bvh:20:28: expected end of frame 2 after 9 values, found `10`");
+        let missing = MINIMAL.replace("Frames: 2", "Frames: 3");
+        assert!(err(&missing).contains("expected 3 frames (as `Frames:` on line 17 says), found end of file after 2 frames"), "{}", err(&missing));
+        let extra = MINIMAL.replace("Frames: 2", "Frames: 1");
+        assert_eq!(err(&extra), "t.bvh:20:1: expected end of file after 1 frames (as `Frames:` on line 17 says), found `-1`");
+        let bad_channel = MINIMAL.replace("Zrotation Xrotation Yrotation", "Zrotation Xrotation Wrotation");
+        assert_eq!(err(&bad_channel), "t.bvh:9:34: expected channel 3 of 3 (Xposition … Zrotation), found `Wrotation`");
+        let nan = MINIMAL.replace("4 5 6", "4 nan 6");
+        assert_eq!(err(&nan), "t.bvh:19:9: expected a number, found `nan`");
+        let huge = MINIMAL.replace("4 5 6", "4 1e999 6");
+        assert!(err(&huge).contains("expected a number, found `1e999`"));
+        let no_time = MINIMAL.replace("Frame Time: 0.0083333", "Frame Time: -1");
+        assert!(err(&no_time).contains("expected a positive frame time in seconds, found `-1`"));
+    }
+
+    #[test]
+    fn lenient_frame_count_keeps_the_data() {
+        let extra = MINIMAL.replace("Frames: 2", "Frames: 1");
+        let opts = ParseOptions { frame_count: FrameCount::FromData };
+        let b = parse(extra.as_bytes(), "t", opts).unwrap();
+        assert_eq!(b.motion.frame_count(), 2);
+    }
+
+    #[test]
+    fn a_huge_declared_frame_count_does_not_allocate() {
+        let s = MINIMAL.replace("Frames: 2", "Frames: 1000000000000");
+        // Fails cleanly on the missing frames instead of trying to reserve 10^12 rows.
+        assert!(err(&s).contains("expected 1000000000000 frames"));
+    }
+
+    #[test]
+    fn joint_without_channels_has_no_columns() {
+        let s = "HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 3 Zrotation Yrotation Xrotation\nJOINT Fixed\n{\nOFFSET 0 1 0\nJOINT Leaf\n{\nOFFSET 0 1 0\nCHANNELS 3 Zrotation Yrotation Xrotation\n}\n}\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n1 2 3 4 5 6\n";
+        let b = parse_str(s).unwrap();
+        assert!(b.skeleton.joint(1).channels.is_empty());
+        assert_eq!(b.skeleton.joint(2).first_channel, 3);
+    }
+}

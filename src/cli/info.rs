@@ -1,0 +1,164 @@
+//! `mocapsim info`: what a capture holds and how mocapsim reads it.
+
+use super::capture_args::CaptureArgs;
+use super::numbers::exact;
+use super::CliError;
+use mocapsim::bvh::{Capture, JointKind, PositionChannels, TPoseCheck, UnitGuess};
+use serde::Serialize;
+
+/// Arguments of `mocapsim info`.
+#[derive(Debug, clap::Args)]
+pub struct InfoArgs {
+    #[command(flatten)]
+    pub capture: CaptureArgs,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// One hierarchy entry as `info --json` reports it.
+#[derive(Debug, Serialize)]
+struct JointInfo {
+    name: String,
+    kind: &'static str,
+    parent: Option<String>,
+    depth: usize,
+    offset: [f64; 3],
+    channels: Vec<String>,
+    /// `replace` or `add` for joints with position channels.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    position_channels: Option<&'static str>,
+}
+
+/// The T-pose finding and what was done with it.
+#[derive(Debug, Serialize)]
+struct TPoseInfo {
+    #[serde(flatten)]
+    check: TPoseCheck,
+    dropped: bool,
+}
+
+/// The whole `info --json` document.
+#[derive(Debug, Serialize)]
+struct InfoReport {
+    file: String,
+    frames: usize,
+    frame_time: f64,
+    fps: f64,
+    duration_s: f64,
+    first_frame: usize,
+    joint_count: usize,
+    end_site_count: usize,
+    channel_count: usize,
+    tpose: TPoseInfo,
+    up_axis: String,
+    units: UnitGuess,
+    height_m: f64,
+    position_channels: &'static str,
+    joints: Vec<JointInfo>,
+}
+
+fn report(capture: &Capture, file: String) -> InfoReport {
+    let bvh = &capture.bvh;
+    let sk = &bvh.skeleton;
+    let kin = capture.kinematics();
+    let up = capture.guess_up_axis();
+    let units = capture.guess_units(up);
+    let joints = (0..sk.len())
+        .map(|i| {
+            let j = sk.joint(i);
+            JointInfo {
+                name: sk.display_name(i),
+                kind: match j.kind {
+                    JointKind::Root => "root",
+                    JointKind::Joint => "joint",
+                    JointKind::EndSite => "end_site",
+                },
+                parent: j.parent.map(|p| sk.display_name(p)),
+                depth: sk.depth(i),
+                offset: j.offset.to_array(),
+                channels: j.channels.iter().map(|c| c.to_string()).collect(),
+                position_channels: kin.position_rule(i).map(PositionChannels::name),
+            }
+        })
+        .collect();
+    InfoReport {
+        file,
+        frames: bvh.motion.frame_count(),
+        frame_time: bvh.motion.frame_time(),
+        fps: bvh.motion.fps(),
+        duration_s: bvh.motion.duration(),
+        first_frame: capture.first_frame,
+        joint_count: sk.joint_indices().count(),
+        end_site_count: sk.end_site_indices().count(),
+        channel_count: sk.channel_count(),
+        tpose: TPoseInfo { check: capture.tpose, dropped: capture.tpose_dropped() },
+        up_axis: up.label(),
+        height_m: units.height_units * units.metres_per_unit,
+        units,
+        position_channels: capture.options.position_channels.name(),
+        joints,
+    }
+}
+
+fn print_text(r: &InfoReport) {
+    println!("file:        {}", r.file);
+    println!(
+        "frames:      {} (frame time {} s, {:.3} fps, duration {:.3} s)",
+        r.frames,
+        exact(r.frame_time),
+        r.fps,
+        r.duration_s
+    );
+    println!("hierarchy:   {} joints, {} End Sites, {} channels", r.joint_count, r.end_site_count, r.channel_count);
+    let t = &r.tpose;
+    let verdict = match (t.check.detected, t.dropped) {
+        (true, true) => "detected, dropped (--tpose keep keeps it)".to_string(),
+        (true, false) => "detected, kept".to_string(),
+        (false, true) => "not detected, dropped (--tpose drop)".to_string(),
+        (false, false) => "not detected".to_string(),
+    };
+    println!(
+        "T-pose:      frame 0 {verdict}: jump {:.3} of figure size vs {:.4} typical{}",
+        t.check.jump,
+        t.check.typical,
+        if t.check.integer_angles { ", whole-degree angles" } else { "" }
+    );
+    println!("motion:      frames {}..{} (file numbering from 0)", r.first_frame, r.frames.saturating_sub(1));
+    println!("up axis:     {} (guessed)", r.up_axis);
+    println!(
+        "units:       {} ({} m per unit; figure {:.2} units = {:.2} m tall)",
+        r.units.unit,
+        exact(r.units.metres_per_unit),
+        r.units.height_units,
+        r.height_m
+    );
+    let rules: Vec<String> = r
+        .joints
+        .iter()
+        .filter_map(|j| j.position_channels.map(|rule| format!("{} {rule}", j.name)))
+        .collect();
+    let rules = if rules.is_empty() { "none in this file".to_string() } else { rules.join(", ") };
+    println!("position channels: {} -> {rules}", r.position_channels);
+    println!("joints:");
+    for j in &r.joints {
+        let indent = "  ".repeat(j.depth + 1);
+        let channels = if j.channels.is_empty() { String::new() } else { format!(" [{}]", j.channels.join(" ")) };
+        let kind = if j.kind == "end_site" { " (End Site)" } else { "" };
+        let o = j.offset;
+        println!("{indent}{}{kind}{channels}  offset ({}, {}, {})", j.name, exact(o[0]), exact(o[1]), exact(o[2]));
+    }
+}
+
+/// Runs `mocapsim info`.
+pub fn run(args: InfoArgs) -> Result<(), CliError> {
+    let capture = args.capture.load()?;
+    let r = report(&capture, args.capture.file.display().to_string());
+    if args.json {
+        let text = serde_json::to_string_pretty(&r).map_err(|e| CliError::Failed(e.to_string()))?;
+        println!("{text}");
+    } else {
+        print_text(&r);
+    }
+    Ok(())
+}

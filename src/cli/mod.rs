@@ -1,0 +1,35 @@
+//! Command-line parsing (clap) and dispatch. Each command's flags are converted into the
+//! library's validated configuration types before any work starts.
+
+mod capture_args;
+mod error;
+mod info;
+mod numbers;
+mod positions;
+mod positions_csv;
+
+pub use error::CliError;
+
+/// Replays motion captures inside a physics engine and turns them into new animations.
+#[derive(Debug, clap::Parser)]
+#[command(name = "mocapsim", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, clap::Subcommand)]
+enum Command {
+    /// Show a capture's joints, channels, frames, units, up axis and T-pose frame.
+    Info(info::InfoArgs),
+    /// Write the world position of every joint per frame (CSV `frame,time,joint,x,y,z` or JSON).
+    Positions(positions::PositionsArgs),
+}
+
+/// Runs the parsed command.
+pub fn run(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        Command::Info(a) => info::run(a),
+        Command::Positions(a) => positions::run(a),
+    }
+}

@@ -1,0 +1,15 @@
+//! mocapsim: replays motion captures inside a physics engine and turns them into new,
+//! physically driven animations.
+//!
+//! This facade re-exports the workspace's crates:
+//! - [`bvh`]: parsing, forward kinematics and writing of BVH captures;
+//! - [`output`]: output files written atomically.
+//!
+//! ```
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures/bvh/141_02.bvh");
+//! let capture = mocapsim::bvh::Capture::load(path, Default::default()).unwrap();
+//! assert_eq!(capture.bvh.skeleton.joint_indices().count(), 31);
+//! ```
+
+pub use mocapsim_bvh as bvh;
+pub use mocapsim_output as output;
