@@ -1,7 +1,7 @@
 //! What a capture is, beyond its syntax: a leading T-pose frame, the up axis, the units.
 
 use crate::fk::{Kinematics, Pose};
-use crate::{Axis, Bvh};
+use crate::Axis;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -77,8 +77,9 @@ pub fn detect_tpose(kin: &Kinematics<'_>) -> TPoseCheck {
     check
 }
 
-/// Which way is up in a capture.
+/// Which way is up in a capture. Serialized as text: `"+y"`, `"-z"`, …
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "String", into = "String")]
 pub struct UpAxis {
     /// The axis.
     pub axis: Axis,
@@ -102,6 +103,20 @@ impl UpAxis {
     /// `+Y`, `-Z`, …
     pub fn label(self) -> String {
         format!("{}{}", if self.negative { '-' } else { '+' }, self.axis.letter())
+    }
+}
+
+impl TryFrom<String> for UpAxis {
+    type Error = String;
+
+    fn try_from(s: String) -> Result<Self, String> {
+        s.parse()
+    }
+}
+
+impl From<UpAxis> for String {
+    fn from(u: UpAxis) -> String {
+        u.label().to_ascii_lowercase()
     }
 }
 

@@ -1,0 +1,203 @@
+//! Which rigid bodies stand for a capture, where each joint's reference point sits on them,
+//! and how they are linked — before any physics object exists.
+//!
+//! - `independent`: a sphere at every joint.
+//! - `skeleton` and `constrained`: a sphere at every root and a capsule for every bone, from
+//!   the parent joint `a` to the joint `b`. The capsule's frame is `a`'s frame (so its target
+//!   orientation is `a`'s world rotation) and its origin is the bone's midpoint. The body of
+//!   joint `b` is that capsule; `b`'s reference point is the capsule's end at `b`.
+//! - `constrained` adds a link at every joint `a` between the body carrying `a`'s point and each
+//!   capsule starting there: spherical, or fixed when `a` is locked or has no rotation channels
+//!   (the capture says it never rotates).
+//!
+//! **Zero-length bones** (a joint sitting on its parent, like CMU's LHipJoint, LowerBack or
+//! LeftShoulder) get no body: a capsule of length zero would be a degenerate body with no
+//! orientation to track. Such a joint lives on the body its parent's point lives on; its
+//! reference point (and so its error) is that point, which is exactly where the capture puts
+//! it. A mass given for it is added as a point mass there, so the paper's zombie masses keep
+//! their meaning.
+
+use crate::config::BodyModel;
+use crate::prepared::PreparedCapture;
+use crate::setup::{ConfigError, RunSetup};
+use glam::Vec3;
+
+/// Bones shorter than this fraction of the figure's height count as zero-length.
+pub const ZERO_LENGTH_FRACTION: f64 = 1e-3;
+
+/// The collision and inertia shape of a body, in its local frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BodyShape {
+    /// A sphere centred on the body's origin.
+    Sphere {
+        /// Radius.
+        radius: f32,
+    },
+    /// A capsule from `-half` to `+half`.
+    Capsule {
+        /// The vector from the midpoint to the end at the body's joint.
+        half: Vec3,
+        /// Radius.
+        radius: f32,
+    },
+}
+
+/// One rigid body.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodySpec {
+    /// The joint this is the body of.
+    pub joint: usize,
+    /// For a capsule, the joint it starts from (the bone's parent joint); `None` for a sphere.
+    pub base: Option<usize>,
+    /// Shape.
+    pub shape: BodyShape,
+    /// Mass of the shape itself.
+    pub shape_mass: f64,
+    /// Point masses added at the body's joint end by zero-length joints living on it.
+    pub extra_mass: f64,
+    /// Whether the controller drives it.
+    pub controlled: bool,
+}
+
+impl BodySpec {
+    /// Total mass.
+    pub fn mass(&self) -> f64 {
+        self.shape_mass + self.extra_mass
+    }
+
+    /// Weight of the joint end in the centre of mass: COM = (1 − w)·P(base) + w·P(joint).
+    pub fn tip_weight(&self) -> f64 {
+        match self.shape {
+            BodyShape::Sphere { .. } => 1.0,
+            BodyShape::Capsule { .. } => (0.5 * self.shape_mass + self.extra_mass) / self.mass(),
+        }
+    }
+
+    /// The centre of mass in the body frame.
+    pub fn local_com(&self) -> Vec3 {
+        match self.shape {
+            BodyShape::Sphere { .. } => Vec3::ZERO,
+            BodyShape::Capsule { half, .. } => half * (2.0 * self.tip_weight() - 1.0) as f32,
+        }
+    }
+
+    /// The point of the body's joint in the body frame.
+    pub fn joint_point(&self) -> Vec3 {
+        match self.shape {
+            BodyShape::Sphere { .. } => Vec3::ZERO,
+            BodyShape::Capsule { half, .. } => half,
+        }
+    }
+}
+
+/// Two bodies joined at a joint point (constrained model).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinkSpec {
+    /// The body carrying the joint's point.
+    pub parent: usize,
+    /// The capsule starting at the joint.
+    pub child: usize,
+    /// The joint where they meet.
+    pub joint: usize,
+    /// The joint point in the parent body's frame.
+    pub parent_anchor: Vec3,
+    /// The joint point in the child body's frame.
+    pub child_anchor: Vec3,
+    /// Welded instead of spherical.
+    pub fixed: bool,
+}
+
+/// Where a joint's reference point sits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RefPoint {
+    /// The body.
+    pub body: usize,
+    /// The point in the body's frame.
+    pub local: Vec3,
+}
+
+/// The bodies, links and reference points for one capture and model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodyPlan {
+    /// The bodies, in joint order.
+    pub bodies: Vec<BodySpec>,
+    /// The links (empty unless constrained).
+    pub links: Vec<LinkSpec>,
+    /// Each joint's reference point.
+    pub reference: Vec<RefPoint>,
+    /// The body of each joint, `None` for zero-length joints.
+    pub body_of_joint: Vec<Option<usize>>,
+}
+
+impl BodyPlan {
+    /// Plans the bodies for `capture` under `setup`. Fails when a joint without a body of its
+    /// own is named where a body is needed (uncontrolled, velocity scales).
+    pub fn new(capture: &PreparedCapture, setup: &RunSetup) -> Result<BodyPlan, ConfigError> {
+        let n = capture.joint_count();
+        let scale = setup.space.scale;
+        let radius = setup.body_radius as f32;
+        let min_len = ZERO_LENGTH_FRACTION * setup.figure_height;
+        let merged = |j: usize| capture.parent[j].is_some() && capture.bone_offset[j].length() * scale < min_len;
+        let mut bodies: Vec<BodySpec> = Vec::new();
+        let mut body_of_joint = vec![None; n];
+        let mut reference = Vec::with_capacity(n);
+        // Parents precede children, so a joint's parent point is known when it is reached.
+        for j in 0..n {
+            let mass = setup.joints[j].mass;
+            if merged(j) {
+                let parent = capture.parent[j].expect("merged joints have a parent");
+                let host: RefPoint = reference[parent];
+                let owner = &capture.names[bodies[host.body].joint];
+                let no_body = |key: &str| ConfigError::Invalid {
+                    key: key.to_string(),
+                    message: format!(
+                        "joint `{}` has no body of its own: it sits on `{}` (a zero-length bone) and moves with the body of `{owner}`; name `{owner}` instead",
+                        capture.names[j], capture.names[parent]
+                    ),
+                };
+                if !setup.joints[j].controlled {
+                    return Err(no_body("uncontrolled"));
+                }
+                if setup.scales.iter().any(|s| s.joint == j) {
+                    return Err(no_body("scale"));
+                }
+                if let Some(m) = mass {
+                    bodies[host.body].extra_mass += m;
+                }
+                reference.push(host);
+                continue;
+            }
+            let base = match setup.model {
+                BodyModel::Independent => None,
+                BodyModel::Skeleton | BodyModel::Constrained => capture.parent[j],
+            };
+            let shape = match base {
+                None => BodyShape::Sphere { radius },
+                Some(_) => BodyShape::Capsule { half: (capture.bone_offset[j] * scale * 0.5).as_vec3(), radius },
+            };
+            let spec = BodySpec { joint: j, base, shape, shape_mass: mass.unwrap_or(1.0), extra_mass: 0.0, controlled: setup.joints[j].controlled };
+            body_of_joint[j] = Some(bodies.len());
+            reference.push(RefPoint { body: bodies.len(), local: spec.joint_point() });
+            bodies.push(spec);
+        }
+        let links = if setup.model == BodyModel::Constrained {
+            bodies
+                .iter()
+                .enumerate()
+                .filter_map(|(child, b)| {
+                    let a = b.base?;
+                    let host = reference[a];
+                    let child_anchor = match b.shape {
+                        BodyShape::Capsule { half, .. } => -half,
+                        BodyShape::Sphere { .. } => Vec3::ZERO,
+                    };
+                    let fixed = setup.joints[a].locked || !capture.has_rotation[a];
+                    Some(LinkSpec { parent: host.body, child, joint: a, parent_anchor: host.local, child_anchor, fixed })
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        Ok(BodyPlan { bodies, links, reference, body_of_joint })
+    }
+}

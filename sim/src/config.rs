@@ -1,0 +1,203 @@
+//! The simulation's configuration: one serde type shared by the CLI, scenario files and the
+//! library. Every field has a default, so an empty scenario is the `simulate` default.
+
+use mocapsim_bvh::{PositionChannels, TPosePolicy, UpAxis};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// Which rigid bodies stand for the capture (paper, section 1 and Table 1).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BodyModel {
+    /// One sphere per joint, at the joint; the reference point is its centre.
+    Independent,
+    /// One capsule per bone, from the parent joint to the joint, plus a sphere for each root;
+    /// the reference point is the capsule's end at the joint.
+    Skeleton,
+    /// The skeleton with each capsule linked to its parent body by a spherical joint at the
+    /// shared joint point (a fixed joint where the joint is locked).
+    #[default]
+    Constrained,
+}
+
+impl BodyModel {
+    /// `independent`, `skeleton` or `constrained`.
+    pub fn name(self) -> &'static str {
+        match self {
+            BodyModel::Independent => "independent",
+            BodyModel::Skeleton => "skeleton",
+            BodyModel::Constrained => "constrained",
+        }
+    }
+}
+
+/// The control law that drives each body.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ControllerKind {
+    /// The paper's proportional velocity law, Eq. 2: `F = Kf·m·(v*(f+1) − v(f))` at the centre
+    /// of mass, no torque.
+    Paper,
+    /// mocapsim's default: gravity-compensated PD tracking of the body's position and
+    /// orientation with acceleration feed-forward (see [`crate::controller`]).
+    #[default]
+    Pd,
+}
+
+impl ControllerKind {
+    /// `paper` or `pd`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ControllerKind::Paper => "paper",
+            ControllerKind::Pd => "pd",
+        }
+    }
+}
+
+/// Asymmetric scaling of one body's target velocity (paper, Eq. 3), optionally over a range
+/// of frames.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct KvScale {
+    /// The BVH joint whose body is scaled.
+    pub joint: String,
+    /// The factor `Kv(j, f)`.
+    pub kv: f64,
+    /// First and last file frame numbers (inclusive); the whole capture when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frames: Option<[usize; 2]>,
+}
+
+/// Everything a simulation run needs besides the capture.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SimConfig {
+    /// The body model.
+    pub model: BodyModel,
+    /// The control law.
+    pub controller: ControllerKind,
+    /// The controller's velocity gain (1/s); `None` takes the controller's default.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kf: Option<f64>,
+    /// The symmetric velocity scale `Kvc`; `None` takes 1.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kvc: Option<f64>,
+    /// Points of the central difference ∇(n), odd, 3–19; `None` takes the controller's default.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub order: Option<usize>,
+    /// The `pd` controller's position gain (1/s²); `None` takes `kf²/4` (critical damping).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kp: Option<f64>,
+    /// Metres per BVH unit. `None` guesses from the figure's height; `1` simulates in BVH
+    /// units (then `gravity` is in units/s²).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub unit_scale: Option<f64>,
+    /// Gravity's magnitude along the down direction, in m/s² (units/s² at `unit_scale = 1`).
+    pub gravity: f64,
+    /// The capture's up axis; `None` guesses it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub up: Option<UpAxis>,
+    /// A ground plane with friction under the capture (on by default).
+    pub ground: bool,
+    /// The ground's friction coefficient.
+    pub friction: f64,
+    /// The floor height in BVH units along the up axis; `None` estimates it from the lowest
+    /// joint positions of the capture.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub floor: Option<f64>,
+    /// First and last file frame numbers to simulate (inclusive); the whole motion when absent.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frames: Option<[usize; 2]>,
+    /// Physics substeps per frame (Rapier's solver iterations). `None` (the default) adapts
+    /// them per frame so that no bone turns more than 0.05 rad per substep, which keeps
+    /// linked bodies within a millimetre of each other even where a capture jumps.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub substeps: Option<usize>,
+    /// Joints whose bodies get no controller force (under-controlling, paper 1.2).
+    pub uncontrolled: Vec<String>,
+    /// Joints where the two bodies meeting there are welded by a fixed joint.
+    pub locked: Vec<String>,
+    /// Per-body masses by joint name (every other body has mass 1).
+    pub masses: BTreeMap<String, f64>,
+    /// Asymmetric velocity scales `Kv(j, f)`.
+    pub scale: Vec<KvScale>,
+    /// How the capture's position channels are read.
+    pub position_channels: PositionChannels,
+    /// Whether a leading T-pose frame is dropped.
+    pub tpose: TPosePolicy,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig {
+            model: BodyModel::default(),
+            controller: ControllerKind::default(),
+            kf: None,
+            kvc: None,
+            order: None,
+            kp: None,
+            unit_scale: None,
+            gravity: 9.81,
+            up: None,
+            ground: true,
+            friction: 1.0,
+            floor: None,
+            frames: None,
+            substeps: None,
+            uncontrolled: Vec::new(),
+            locked: Vec::new(),
+            masses: BTreeMap::new(),
+            scale: Vec::new(),
+            position_channels: PositionChannels::default(),
+            tpose: TPosePolicy::default(),
+        }
+    }
+}
+
+/// The controller parameters after defaults are applied.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ControlParams {
+    /// The law.
+    pub controller: ControllerKind,
+    /// Velocity gain (1/s).
+    pub kf: f64,
+    /// Symmetric velocity scale.
+    pub kvc: f64,
+    /// Central-difference points.
+    pub order: usize,
+    /// Position gain (1/s²), used by `pd` only.
+    pub kp: f64,
+}
+
+impl ControlParams {
+    /// The defaults for a controller and body model: the paper's tuned Table 1 values for
+    /// `paper` (their Kvc converted per-frame velocities to per-second, so Kvc = 1 here), and
+    /// mocapsim's tuned gains for `pd`.
+    pub fn defaults(controller: ControllerKind, model: BodyModel) -> ControlParams {
+        let (kf, order) = match (controller, model) {
+            (ControllerKind::Paper, BodyModel::Independent) => (98.5331, 5),
+            (ControllerKind::Paper, BodyModel::Skeleton) => (32.5875, 5),
+            (ControllerKind::Paper, BodyModel::Constrained) => (24.1933, 3),
+            (ControllerKind::Pd, _) => (PD_DEFAULT_KF, 3),
+        };
+        ControlParams { controller, kf, kvc: 1.0, order, kp: kf * kf / 4.0 }
+    }
+}
+
+/// The `pd` controller's default velocity gain (1/s).
+pub const PD_DEFAULT_KF: f64 = 60.0;
+
+impl SimConfig {
+    /// The controller parameters, with the controller's defaults filling what is unset.
+    pub fn control_params(&self) -> ControlParams {
+        let d = ControlParams::defaults(self.controller, self.model);
+        let kf = self.kf.unwrap_or(d.kf);
+        ControlParams {
+            controller: self.controller,
+            kf,
+            kvc: self.kvc.unwrap_or(d.kvc),
+            order: self.order.unwrap_or(d.order),
+            kp: self.kp.unwrap_or(kf * kf / 4.0),
+        }
+    }
+}

@@ -1,0 +1,45 @@
+//! The controlled physical skeleton of mocapsim, on Rapier.
+//!
+//! A capture goes in (a [`PreparedCapture`]: forward kinematics of every frame), a physically
+//! simulated copy of it comes out, with numbers that say how faithful it is ([`Metrics`]).
+//!
+//! - [`BodyModel`]: independent spheres, a skeleton of capsules, or the constrained skeleton.
+//! - [`ControllerKind`]: the paper's proportional velocity law, or the default `pd` tracker.
+//! - [`CentralDifference`]: the ∇(n) target velocities; [`Welford`]: the online statistics.
+//! - [`Simulation`]: one frame at a time, for game loops and live sources; [`run`]: a whole
+//!   capture.
+//!
+//! ```
+//! use mocapsim_bvh::{Capture, CaptureOptions};
+//! use mocapsim_sim::{run, BodyModel, ControllerKind, PreparedCapture, Record, SimConfig};
+//!
+//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../fixtures/bvh/141_02.bvh");
+//! let capture = PreparedCapture::new(&Capture::load(path, CaptureOptions::default()).unwrap());
+//! let config = SimConfig { model: BodyModel::Skeleton, controller: ControllerKind::Paper, unit_scale: Some(1.0), ..SimConfig::default() };
+//! let out = run(&capture, &config, Record::default()).unwrap();
+//! println!("mean squared error {:.3} units²", out.metrics.mean_sq_err);
+//! ```
+
+pub mod body_plan;
+mod central_difference;
+pub mod config;
+pub mod controller;
+mod metrics;
+mod prepared;
+mod run;
+pub mod setup;
+mod simulation;
+mod space;
+mod welford;
+mod world;
+
+pub use body_plan::{BodyPlan, BodyShape, BodySpec, LinkSpec};
+pub use central_difference::{CentralDifference, ORDERS};
+pub use config::{BodyModel, ControlParams, ControllerKind, KvScale, SimConfig};
+pub use metrics::{ErrorTracker, Growth, JointMetrics, Metrics, Worst};
+pub use prepared::PreparedCapture;
+pub use run::{run, Record, RunInfo, RunOutput};
+pub use setup::{ConfigError, RunSetup, Substeps};
+pub use simulation::{BodyPose, Diverged, JointFrame, Simulation, StepReport, DIVERGENCE_HEIGHTS};
+pub use space::SimSpace;
+pub use welford::Welford;

@@ -1,0 +1,135 @@
+//! A capture prepared for simulation: forward kinematics of every motion frame, computed once
+//! and shared by every run on it (the tuner runs hundreds).
+
+use glam::{DQuat, DVec3};
+use mocapsim_bvh::{Axis, Capture, Pose, UnitGuess, UpAxis};
+
+/// World positions and orientations of every joint (End Sites left out) for every motion frame,
+/// in the file's units and axes, plus what was guessed about the capture.
+#[derive(Debug, Clone)]
+pub struct PreparedCapture {
+    /// Where the capture came from (for messages).
+    pub source: String,
+    /// Joint names (ROOT and JOINT entries), in file order.
+    pub names: Vec<String>,
+    /// Parent joint of each joint.
+    pub parent: Vec<Option<usize>>,
+    /// Whether each joint has rotation channels (joints without are rigid on their parent).
+    pub has_rotation: Vec<bool>,
+    /// Each joint's local translation at the first motion frame (its OFFSET, or the position
+    /// channels' value), which sets its bone's length.
+    pub bone_offset: Vec<DVec3>,
+    /// File frame number of motion frame 0.
+    pub first_frame: usize,
+    /// Seconds per frame.
+    pub frame_time: f64,
+    /// The guessed up axis.
+    pub up_guess: UpAxis,
+    /// The guessed units along the guessed up axis.
+    pub units_guess: UnitGuess,
+    /// The unit guess along each axis (X, Y, Z), for an up axis the user gives.
+    pub units_by_axis: [UnitGuess; 3],
+    frames: usize,
+    positions: Vec<DVec3>,
+    rotations: Vec<DQuat>,
+}
+
+impl PreparedCapture {
+    /// Runs forward kinematics over the capture's motion frames.
+    pub fn new(capture: &Capture) -> PreparedCapture {
+        let sk = &capture.bvh.skeleton;
+        let entries: Vec<usize> = sk.joint_indices().collect();
+        let mut joint_of_entry = vec![usize::MAX; sk.len()];
+        for (k, &e) in entries.iter().enumerate() {
+            joint_of_entry[e] = k;
+        }
+        let kin = capture.kinematics();
+        let range = capture.frames();
+        let mut positions = Vec::with_capacity(range.len() * entries.len());
+        let mut rotations = Vec::with_capacity(range.len() * entries.len());
+        let mut pose = Pose::default();
+        for f in range.clone() {
+            kin.pose_into(f, &mut pose);
+            positions.extend(entries.iter().map(|&e| pose.positions[e]));
+            rotations.extend(entries.iter().map(|&e| pose.rotations[e]));
+        }
+        let first_row = if range.is_empty() { None } else { Some(capture.bvh.motion.frame(range.start)) };
+        let bone_offset = entries
+            .iter()
+            .map(|&e| first_row.map_or(sk.joint(e).offset, |row| kin.local_transform(e, row).0))
+            .collect();
+        let up_guess = capture.guess_up_axis();
+        let units_by_axis = [Axis::X, Axis::Y, Axis::Z].map(|axis| capture.guess_units(UpAxis { axis, negative: false }));
+        let units_guess = units_by_axis[up_guess.axis.index()].clone();
+        PreparedCapture {
+            source: String::new(),
+            names: entries.iter().map(|&e| sk.joint(e).name.clone()).collect(),
+            parent: entries.iter().map(|&e| sk.joint(e).parent.map(|p| joint_of_entry[p])).collect(),
+            has_rotation: entries.iter().map(|&e| sk.joint(e).channels.iter().any(|c| c.is_rotation())).collect(),
+            bone_offset,
+            first_frame: range.start,
+            frame_time: capture.bvh.motion.frame_time(),
+            up_guess,
+            units_guess,
+            units_by_axis,
+            frames: range.len(),
+            positions,
+            rotations,
+        }
+    }
+
+    /// The same, naming its source for messages.
+    pub fn with_source(mut self, source: impl Into<String>) -> Self {
+        self.source = source.into();
+        self
+    }
+
+    /// Number of joints.
+    pub fn joint_count(&self) -> usize {
+        self.names.len()
+    }
+
+    /// Number of motion frames.
+    pub fn frame_count(&self) -> usize {
+        self.frames
+    }
+
+    /// File frame numbers of the motion frames.
+    pub fn file_frames(&self) -> std::ops::Range<usize> {
+        self.first_frame..self.first_frame + self.frames
+    }
+
+    /// Joint positions (file units) at motion frame `k`.
+    pub fn positions(&self, k: usize) -> &[DVec3] {
+        let n = self.names.len();
+        &self.positions[k * n..(k + 1) * n]
+    }
+
+    /// Joint world orientations at motion frame `k`.
+    pub fn rotations(&self, k: usize) -> &[DQuat] {
+        let n = self.names.len();
+        &self.rotations[k * n..(k + 1) * n]
+    }
+
+    /// Index of the joint called `name`.
+    pub fn find(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
+
+    /// Lowest height of any joint over all frames along `up`, in file units, with the joint
+    /// and motion frame where it happens.
+    pub fn lowest_point(&self, up: UpAxis) -> Option<(f64, usize, usize)> {
+        let u = up.vector();
+        let n = self.names.len().max(1);
+        self.positions
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (p.dot(u), i % n, i / n))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+    }
+
+    /// The figure's height in file units (95th percentile over frames along the guessed up).
+    pub fn figure_height(&self) -> f64 {
+        self.units_guess.height_units
+    }
+}

@@ -1,0 +1,195 @@
+//! Whole-capture runs: velocities from the chosen ∇(n), a [`Simulation`] stepped over every
+//! frame, and what the caller asked to record.
+
+use crate::config::SimConfig;
+use crate::metrics::Metrics;
+use crate::prepared::PreparedCapture;
+use crate::setup::{ConfigError, RunSetup};
+use crate::simulation::{BodyPose, JointFrame, Simulation};
+use glam::{DVec3, Vec3};
+use serde::Serialize;
+
+/// What to record besides the metrics.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Record {
+    /// The squared error of every joint at every frame.
+    pub trace: bool,
+    /// Every body's pose and every joint's simulated position at every frame.
+    pub poses: bool,
+    /// Every body's linear and angular momentum at every frame (for force comparisons).
+    pub momenta: bool,
+}
+
+/// Facts about a run, reported beside its metrics.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunInfo {
+    /// Body model name.
+    pub model: &'static str,
+    /// Controller name.
+    pub controller: &'static str,
+    /// Velocity gain.
+    pub kf: f64,
+    /// Velocity scale.
+    pub kvc: f64,
+    /// Central-difference points.
+    pub order: usize,
+    /// Position gain (`pd`).
+    pub kp: f64,
+    /// Simulation units per BVH unit.
+    pub unit_scale: f64,
+    /// Real metres per BVH unit (for millimetre figures).
+    pub metres_per_unit: f64,
+    /// Up axis.
+    pub up: String,
+    /// Gravity, simulation units/s².
+    pub gravity: f64,
+    /// Floor height along up, BVH units (`null` with the ground off).
+    pub floor: Option<f64>,
+    /// Ground plane height along up, BVH units (one body radius below the floor).
+    pub ground_plane: Option<f64>,
+    /// Number of rigid bodies.
+    pub bodies: usize,
+    /// Number of links (spherical + fixed).
+    pub links: usize,
+    /// Number of fixed links.
+    pub fixed_links: usize,
+    /// Joints without a body of their own (zero-length bones).
+    pub merged_joints: Vec<String>,
+    /// First and last file frame numbers simulated.
+    pub frame_range: [usize; 2],
+    /// Seconds per frame.
+    pub frame_time: f64,
+    /// Physics substeps per frame: a number, or `adaptive`.
+    pub substeps: String,
+    /// Mean physics substeps per simulated frame.
+    pub mean_substeps: f64,
+}
+
+/// Everything a whole-capture run produced.
+#[derive(Debug, Clone)]
+pub struct RunOutput {
+    /// The metrics.
+    pub metrics: Metrics,
+    /// Facts about the run.
+    pub info: RunInfo,
+    /// File frame numbers of the recorded frames (the first is the initial pose).
+    pub frames: Vec<usize>,
+    /// `[frame][joint]` squared error (BVH units²), from the second frame on (with `trace`).
+    pub trace: Vec<Vec<f32>>,
+    /// `[frame][body]` poses, from the first frame on (with `poses`).
+    pub poses: Vec<Vec<BodyPose>>,
+    /// `[frame][joint]` simulated joint positions, file units (with `poses`).
+    pub positions: Vec<Vec<DVec3>>,
+    /// `[frame][body]` (linear, angular) momentum, simulation units (with `momenta`).
+    pub momenta: Vec<Vec<(Vec3, Vec3)>>,
+    /// Masses of the bodies, in body order, and the joint each belongs to.
+    pub bodies: Vec<(usize, f64)>,
+}
+
+/// Joint velocities (units/s) by the setup's central difference, for every motion frame.
+fn joint_velocities(capture: &PreparedCapture, setup: &RunSetup) -> Vec<DVec3> {
+    let n = capture.joint_count();
+    let frames = capture.frame_count();
+    let dt = capture.frame_time;
+    let mut v = Vec::with_capacity(frames * n);
+    for k in 0..frames {
+        for j in 0..n {
+            v.push(setup.difference.derivative_with(frames, dt, k, |i| capture.positions(i)[j]));
+        }
+    }
+    v
+}
+
+/// Simulates `capture` under `config` from the first to the last frame of its range.
+///
+/// Stops early (with `metrics.diverged`) when the bodies fly apart.
+///
+/// ```
+/// use mocapsim_bvh::{Capture, CaptureOptions};
+/// use mocapsim_sim::{run, PreparedCapture, Record, SimConfig};
+///
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../fixtures/bvh/141_02.bvh");
+/// let capture = PreparedCapture::new(&Capture::load(path, CaptureOptions::default()).unwrap());
+/// let out = run(&capture, &SimConfig::default(), Record::default()).unwrap();
+/// assert!(!out.metrics.diverged);
+/// assert_eq!(out.metrics.frames, 111); // frames 2..=112 measured; frame 1 is the start
+/// ```
+pub fn run(capture: &PreparedCapture, config: &SimConfig, record: Record) -> Result<RunOutput, ConfigError> {
+    let started = std::time::Instant::now();
+    let setup = RunSetup::new(config, capture)?;
+    let velocities = joint_velocities(capture, &setup);
+    let n = capture.joint_count();
+    let frame = |k: usize| JointFrame {
+        positions: capture.positions(k),
+        rotations: Some(capture.rotations(k)),
+        velocities: Some(&velocities[k * n..(k + 1) * n]),
+    };
+    let range = setup.frames.clone();
+    let before = range.start.checked_sub(1).map(frame);
+    let info_setup = setup.clone();
+    let mut sim = Simulation::from_setup(capture, setup, frame(range.start), before, capture.first_frame + range.start)?;
+    let mut out = RunOutput {
+        metrics: sim.metrics(0.0),
+        info: run_info(capture, &info_setup, &sim),
+        frames: vec![sim.frame()],
+        trace: Vec::new(),
+        poses: Vec::new(),
+        positions: Vec::new(),
+        momenta: Vec::new(),
+        bodies: sim.plan().bodies.iter().map(|b| (b.joint, b.mass())).collect(),
+    };
+    let keep = |sim: &Simulation, out: &mut RunOutput| {
+        if record.poses {
+            out.poses.push(sim.body_poses());
+            out.positions.push(sim.reference_points());
+        }
+        if record.momenta {
+            out.momenta.push(sim.momenta());
+        }
+    };
+    keep(&sim, &mut out);
+    for k in range.start + 1..range.end {
+        if sim.step(frame(k)).is_err() {
+            break;
+        }
+        out.frames.push(sim.frame());
+        if record.trace {
+            out.trace.push(sim.sq_errors().iter().map(|&e| e as f32).collect());
+        }
+        keep(&sim, &mut out);
+    }
+    out.metrics = sim.metrics(started.elapsed().as_secs_f64());
+    out.info.mean_substeps = sim.substeps_used() as f64 / out.metrics.frames.max(1) as f64;
+    Ok(out)
+}
+
+fn run_info(capture: &PreparedCapture, setup: &RunSetup, sim: &Simulation) -> RunInfo {
+    let plan = sim.plan();
+    let up = setup.space.up.vector();
+    let floor = setup.ground.map(|g| g.floor_units);
+    RunInfo {
+        model: setup.model.name(),
+        controller: setup.params.controller.name(),
+        kf: setup.params.kf,
+        kvc: setup.params.kvc,
+        order: setup.params.order,
+        kp: setup.params.kp,
+        unit_scale: setup.space.scale,
+        metres_per_unit: setup.metres_per_unit,
+        up: setup.space.up.label(),
+        gravity: setup.gravity,
+        floor,
+        ground_plane: setup.ground.map(|g| f64::from(g.height) / setup.space.scale + setup.space.origin.dot(up)),
+        bodies: plan.bodies.len(),
+        links: plan.links.len(),
+        fixed_links: plan.links.iter().filter(|l| l.fixed).count(),
+        merged_joints: (0..capture.joint_count()).filter(|&j| plan.body_of_joint[j].is_none()).map(|j| capture.names[j].clone()).collect(),
+        frame_range: [capture.first_frame + setup.frames.start, capture.first_frame + setup.frames.end - 1],
+        frame_time: capture.frame_time,
+        substeps: match setup.substeps {
+            crate::setup::Substeps::Adaptive => "adaptive".to_string(),
+            crate::setup::Substeps::Fixed(k) => k.to_string(),
+        },
+        mean_substeps: 0.0,
+    }
+}

@@ -1,0 +1,285 @@
+//! Validation: a [`SimConfig`] checked against a capture and turned into index-based settings.
+//! Every error names the configuration key at fault.
+
+use crate::config::{BodyModel, ControlParams, SimConfig};
+use crate::central_difference::{CentralDifference, ORDERS};
+use crate::prepared::PreparedCapture;
+use crate::space::SimSpace;
+use glam::DVec3;
+use mocapsim_bvh::UpAxis;
+use std::ops::{Range, RangeInclusive};
+
+/// A configuration value that does not fit the capture.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ConfigError {
+    /// A joint name that the capture does not have.
+    #[error("{key}: unknown joint `{name}`; valid joint names: {valid}")]
+    UnknownJoint {
+        /// The configuration key (`uncontrolled[1]`, `scale[0].joint`, `masses.Foo`…).
+        key: String,
+        /// The name given.
+        name: String,
+        /// The capture's joint names, comma-separated.
+        valid: String,
+    },
+    /// Any other bad value.
+    #[error("{key}: {message}")]
+    Invalid {
+        /// The configuration key.
+        key: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+fn invalid(key: impl Into<String>, message: impl Into<String>) -> ConfigError {
+    ConfigError::Invalid { key: key.into(), message: message.into() }
+}
+
+/// Per-joint switches after validation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointSetup {
+    /// The joint's body gets controller forces.
+    pub controlled: bool,
+    /// Bodies meeting at this joint are welded.
+    pub locked: bool,
+    /// Mass of the joint's body (or extra point mass, for a joint without a body of its own).
+    pub mass: Option<f64>,
+}
+
+/// One validated asymmetric scale.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScaleSetup {
+    /// Joint index.
+    pub joint: usize,
+    /// The factor.
+    pub kv: f64,
+    /// File frames where it applies.
+    pub frames: RangeInclusive<usize>,
+}
+
+/// The ground plane in simulation coordinates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GroundSetup {
+    /// Plane height along up, simulation units.
+    pub height: f32,
+    /// Friction coefficient.
+    pub friction: f32,
+    /// The capture's floor along up in BVH units (the lowest joint position, or as configured).
+    pub floor_units: f64,
+}
+
+/// A validated, index-based run configuration.
+#[derive(Debug, Clone)]
+pub struct RunSetup {
+    /// Body model.
+    pub model: BodyModel,
+    /// Controller parameters.
+    pub params: ControlParams,
+    /// The central difference of the chosen order.
+    pub difference: CentralDifference,
+    /// File ↔ simulation coordinates.
+    pub space: SimSpace,
+    /// Gravity's magnitude, simulation units/s².
+    pub gravity: f64,
+    /// Ground plane, when on.
+    pub ground: Option<GroundSetup>,
+    /// Motion frame indices simulated (the first is the initial state).
+    pub frames: Range<usize>,
+    /// Physics substeps per frame.
+    pub substeps: Substeps,
+    /// Per-joint switches.
+    pub joints: Vec<JointSetup>,
+    /// Asymmetric scales.
+    pub scales: Vec<ScaleSetup>,
+    /// Real metres per BVH unit, for millimetre figures.
+    pub metres_per_unit: f64,
+    /// Capsule and sphere radius, simulation units.
+    pub body_radius: f64,
+    /// The figure's height, simulation units.
+    pub figure_height: f64,
+}
+
+/// Body radius as a fraction of the figure's height (3 cm on a 1.7 m figure).
+pub const BODY_RADIUS_FRACTION: f64 = 0.0175;
+
+impl RunSetup {
+    /// Checks `config` against `capture`.
+    pub fn new(config: &SimConfig, capture: &PreparedCapture) -> Result<RunSetup, ConfigError> {
+        let params = config.control_params();
+        check_positive("kf", params.kf)?;
+        check_finite("kvc", params.kvc)?;
+        check_finite("kp", params.kp)?;
+        if params.kp < 0.0 {
+            return Err(invalid("kp", format!("must not be negative, got {}", params.kp)));
+        }
+        let difference = CentralDifference::new(params.order).ok_or_else(|| {
+            invalid("order", format!("must be odd and from {} to {}, got {}", ORDERS.start(), ORDERS.end(), params.order))
+        })?;
+        if let Some(s) = config.unit_scale {
+            check_positive("unit_scale", s)?;
+        }
+        check_finite("gravity", config.gravity)?;
+        if config.gravity < 0.0 {
+            return Err(invalid("gravity", "is a magnitude along the down direction; give it as a positive number (0 turns gravity off)"));
+        }
+        check_finite("friction", config.friction)?;
+        if config.friction < 0.0 {
+            return Err(invalid("friction", "must not be negative"));
+        }
+        let substeps = match config.substeps {
+            None => Substeps::Adaptive,
+            Some(k) if (1..=MAX_SUBSTEPS).contains(&k) => Substeps::Fixed(k),
+            Some(k) => return Err(invalid("substeps", format!("must be from 1 to {MAX_SUBSTEPS}, got {k}"))),
+        };
+        let file_frames = capture.file_frames();
+        if file_frames.len() < 2 {
+            return Err(invalid("frames", format!("the capture has {} motion frames; a simulation needs at least 2", file_frames.len())));
+        }
+        let last_file = file_frames.end - 1;
+        let frames = match config.frames {
+            None => 0..capture.frame_count(),
+            Some([a, b]) => {
+                check_frame_range("frames", a, b, file_frames.start, last_file)?;
+                if b == a {
+                    return Err(invalid("frames", "a simulation needs at least 2 frames"));
+                }
+                a - file_frames.start..b - file_frames.start + 1
+            }
+        };
+        let names = &capture.names;
+        let valid = names.join(", ");
+        let lookup = |key: String, name: &str| -> Result<usize, ConfigError> {
+            capture.find(name).ok_or_else(|| ConfigError::UnknownJoint { key, name: name.to_string(), valid: valid.clone() })
+        };
+        let mut joints = vec![JointSetup { controlled: true, locked: false, mass: None }; names.len()];
+        for (i, n) in config.uncontrolled.iter().enumerate() {
+            joints[lookup(format!("uncontrolled[{i}]"), n)?].controlled = false;
+        }
+        for (i, n) in config.locked.iter().enumerate() {
+            joints[lookup(format!("locked[{i}]"), n)?].locked = true;
+        }
+        for (n, &m) in &config.masses {
+            let key = format!("masses.{n}");
+            let j = lookup(key.clone(), n)?;
+            check_positive(&key, m)?;
+            joints[j].mass = Some(m);
+        }
+        let mut scales = Vec::new();
+        for (i, s) in config.scale.iter().enumerate() {
+            let joint = lookup(format!("scale[{i}].joint"), &s.joint)?;
+            check_finite(&format!("scale[{i}].kv"), s.kv)?;
+            let range = match s.frames {
+                None => file_frames.start..=last_file,
+                Some([a, b]) => {
+                    check_frame_range(&format!("scale[{i}].frames"), a, b, file_frames.start, last_file)?;
+                    a..=b
+                }
+            };
+            scales.push(ScaleSetup { joint, kv: s.kv, frames: range });
+        }
+        let up = config.up.unwrap_or(capture.up_guess);
+        let units = &capture.units_by_axis[up.axis.index()];
+        let scale = config.unit_scale.unwrap_or(units.metres_per_unit);
+        let metres_per_unit = match config.unit_scale {
+            // Simulating "in BVH units" keeps the file's real size for millimetre figures.
+            Some(s) if s != 1.0 || units.metres_per_unit == 1.0 => s,
+            _ => units.metres_per_unit,
+        };
+        let root0 = capture.positions(frames.start).first().copied().unwrap_or(DVec3::ZERO);
+        let u = up.vector();
+        let origin = root0 - root0.dot(u) * u;
+        let space = SimSpace { scale, up, origin };
+        let figure_height = units.height_units.max(f64::MIN_POSITIVE) * scale;
+        let body_radius = BODY_RADIUS_FRACTION * figure_height;
+        let ground = if config.ground {
+            let floor_units = match config.floor {
+                Some(f) => {
+                    check_finite("floor", f)?;
+                    f
+                }
+                None => lowest_in(capture, up, frames.clone()),
+            };
+            let height = (floor_units - origin.dot(u)) * scale - body_radius;
+            Some(GroundSetup { height: height as f32, friction: config.friction as f32, floor_units })
+        } else {
+            None
+        };
+        Ok(RunSetup {
+            model: config.model,
+            params,
+            difference,
+            space,
+            gravity: config.gravity,
+            ground,
+            frames,
+            substeps,
+            joints,
+            scales,
+            metres_per_unit,
+            body_radius,
+            figure_height,
+        })
+    }
+
+    /// The product of every `Kv` that applies to `joint` at file frame `frame`.
+    pub fn kv(&self, joint: usize, frame: usize) -> f64 {
+        self.scales.iter().filter(|s| s.joint == joint && s.frames.contains(&frame)).map(|s| s.kv).product()
+    }
+
+    /// Seconds per frame.
+    pub fn dt(capture: &PreparedCapture) -> f64 {
+        capture.frame_time
+    }
+}
+
+/// How many physics substeps a frame takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Substeps {
+    /// Enough that no target bone turns more than [`SUBSTEP_ROTATION`] per substep.
+    Adaptive,
+    /// Always this many.
+    Fixed(usize),
+}
+
+impl Substeps {
+    /// Substeps for a frame whose targets turn by at most `rotation` radians.
+    pub fn for_rotation(self, rotation: f32) -> usize {
+        match self {
+            Substeps::Fixed(k) => k,
+            Substeps::Adaptive => ((rotation / SUBSTEP_ROTATION).ceil() as usize).clamp(1, MAX_SUBSTEPS),
+        }
+    }
+}
+
+/// Largest target rotation per substep with adaptive substeps (radians). Linked bodies part
+/// by about `r·θ²` per substep (Rapier solves joints on linearised velocities); at 0.05 rad
+/// that stays well under a millimetre for human bones.
+pub const SUBSTEP_ROTATION: f32 = 0.05;
+
+/// Most substeps a frame may take.
+pub const MAX_SUBSTEPS: usize = 32;
+
+fn check_finite(key: &str, v: f64) -> Result<(), ConfigError> {
+    if v.is_finite() { Ok(()) } else { Err(invalid(key, format!("must be a finite number, got {v}"))) }
+}
+
+fn check_positive(key: &str, v: f64) -> Result<(), ConfigError> {
+    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(invalid(key, format!("must be a positive number, got {v}"))) }
+}
+
+fn check_frame_range(key: &str, a: usize, b: usize, first: usize, last: usize) -> Result<(), ConfigError> {
+    if a > b {
+        return Err(invalid(key, format!("[{a}, {b}] is not a range: the first frame comes after the last")));
+    }
+    if a < first || b > last {
+        return Err(invalid(key, format!("[{a}, {b}] is outside the capture's motion frames {first}..={last}")));
+    }
+    Ok(())
+}
+
+/// Lowest joint height along `up` over motion frames `frames`, in file units.
+fn lowest_in(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>) -> f64 {
+    let u = up.vector();
+    frames.flat_map(|k| capture.positions(k).iter().map(move |p| p.dot(u))).fold(f64::INFINITY, f64::min)
+}

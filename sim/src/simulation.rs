@@ -1,0 +1,386 @@
+//! The frame-by-frame simulation a game loop (or [`crate::run`]) drives.
+
+use crate::body_plan::{BodyPlan, BodyShape};
+use crate::config::SimConfig;
+use crate::controller::{step_angular_velocity, BodyState, BodyTarget, Controller, StepTargets, MAX_STEP_ROTATION};
+use crate::metrics::{ErrorTracker, Metrics};
+use crate::prepared::PreparedCapture;
+use crate::setup::{ConfigError, RunSetup};
+use crate::world::{InitialBody, PhysicsWorld};
+use glam::{DQuat, DVec3, Quat, Vec3};
+
+/// A body is taken to have flown apart when its reference point is this many figure heights
+/// from where the capture puts it.
+pub const DIVERGENCE_HEIGHTS: f64 = 5.0;
+
+/// What the capture (or a live source) says about one frame, for every joint, in the file's
+/// units and axes.
+#[derive(Debug, Clone, Copy)]
+pub struct JointFrame<'a> {
+    /// World position of each joint.
+    pub positions: &'a [DVec3],
+    /// World orientation of each joint's frame; when absent, capsules aim along their bones
+    /// (no twist).
+    pub rotations: Option<&'a [DQuat]>,
+    /// Velocity of each joint (units/s), e.g. from a central difference; when absent, taken
+    /// from the previous frame by a backward difference.
+    pub velocities: Option<&'a [DVec3]>,
+}
+
+/// A body's simulated pose at one frame, in the file's units and axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyPose {
+    /// The joint this body belongs to.
+    pub joint: usize,
+    /// The joint the capsule starts from (`None` for spheres).
+    pub base: Option<usize>,
+    /// The body's origin (capsule midpoint or sphere centre).
+    pub origin: DVec3,
+    /// Orientation (the frame of the capsule's base joint).
+    pub rotation: DQuat,
+    /// For a capsule, the half-bone vector in the body frame (file units); zero for a sphere.
+    pub half: DVec3,
+    /// Radius (file units).
+    pub radius: f64,
+}
+
+/// The simulation stopped: bodies flew apart or a value became non-finite.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("the simulation diverged at frame {frame}")]
+pub struct Diverged {
+    /// File frame number.
+    pub frame: usize,
+}
+
+/// What one step measured.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepReport {
+    /// File frame number reached.
+    pub frame: usize,
+    /// Mean squared error over joints at this frame (BVH units²).
+    pub mean_sq_err: f64,
+}
+
+/// A controlled physical copy of a capture, advanced one frame at a time.
+///
+/// It is `Send` and holds no global state; several can run on different threads.
+///
+/// ```
+/// use mocapsim_bvh::{Capture, CaptureOptions};
+/// use mocapsim_sim::{JointFrame, PreparedCapture, SimConfig, Simulation};
+///
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../fixtures/bvh/141_02.bvh");
+/// let capture = PreparedCapture::new(&Capture::load(path, CaptureOptions::default()).unwrap());
+/// let config = SimConfig::default();
+/// let frame = |k: usize| JointFrame { positions: capture.positions(k), rotations: Some(capture.rotations(k)), velocities: None };
+/// let mut sim = Simulation::new(&capture, &config, frame(0)).unwrap();
+/// for k in 1..20 {
+///     // A game loop would feed live targets here.
+///     let report = sim.step(frame(k)).unwrap();
+///     assert!(report.mean_sq_err < 1.0);
+/// }
+/// let feet = sim.reference_points(); // simulated joint positions, file units
+/// assert_eq!(feet.len(), capture.joint_count());
+/// ```
+#[derive(Debug)]
+pub struct Simulation {
+    setup: RunSetup,
+    plan: BodyPlan,
+    controller: Controller,
+    world: PhysicsWorld,
+    names: Vec<String>,
+    dt: f64,
+    frame: usize,
+    prev: Vec<BodyTarget>,
+    current: Vec<BodyTarget>,
+    next: Vec<BodyTarget>,
+    /// Rest direction of each capsule in its body frame, and its first orientation, to aim
+    /// capsules when a source gives no rotations.
+    aim: Vec<(Vec3, Quat)>,
+    tracker: ErrorTracker,
+    sq_errors: Vec<f64>,
+    diverged: Option<usize>,
+    substeps_used: u64,
+}
+
+impl Simulation {
+    /// Builds the bodies for `rig` at the pose `start` (file frame `rig.first_frame` unless
+    /// `config.frames` says otherwise).
+    pub fn new(rig: &PreparedCapture, config: &SimConfig, start: JointFrame<'_>) -> Result<Simulation, ConfigError> {
+        let setup = RunSetup::new(config, rig)?;
+        let frame = rig.first_frame + setup.frames.start;
+        Simulation::from_setup(rig, setup, start, None, frame)
+    }
+
+    /// Builds from a validated setup; `before` is the frame preceding `start`, when known.
+    pub(crate) fn from_setup(
+        rig: &PreparedCapture,
+        setup: RunSetup,
+        start: JointFrame<'_>,
+        before: Option<JointFrame<'_>>,
+        frame: usize,
+    ) -> Result<Simulation, ConfigError> {
+        let plan = BodyPlan::new(rig, &setup)?;
+        let dt = rig.frame_time;
+        let gravity = -setup.space.up_vector() * setup.gravity as f32;
+        let controller = Controller::new(setup.params, gravity, dt as f32);
+        let aim: Vec<(Vec3, Quat)> = plan
+            .bodies
+            .iter()
+            .map(|b| match (b.shape, b.base) {
+                (BodyShape::Capsule { half, .. }, Some(base)) => {
+                    (half.normalize_or_zero(), start.rotations.map_or(Quat::IDENTITY, |r| r[base].as_quat()))
+                }
+                _ => (Vec3::ZERO, Quat::IDENTITY),
+            })
+            .collect();
+        let targeting = Targeting { setup: &setup, plan: &plan, aim: &aim, dt };
+        let n = plan.bodies.len();
+        let mut current = vec![BodyTarget::default(); n];
+        targeting.fill(&start, None, frame, &mut current);
+        let mut prev = vec![BodyTarget::default(); n];
+        match before {
+            Some(b) => targeting.fill(&b, None, frame.saturating_sub(1), &mut prev),
+            None => {
+                // Extrapolate one frame back at the starting velocity, without turning.
+                for (p, c) in prev.iter_mut().zip(&current) {
+                    *p = BodyTarget { com: c.com - c.velocity * dt as f32, ..*c };
+                }
+            }
+        }
+        let initial: Vec<InitialBody> = current
+            .iter()
+            .zip(&prev)
+            .map(|(c, p)| InitialBody {
+                com: c.com,
+                rotation: c.rotation,
+                velocity: c.scaled_velocity(),
+                angular_velocity: step_angular_velocity(p.rotation, c.rotation, dt as f32),
+            })
+            .collect();
+        let world = PhysicsWorld::new(&plan, &setup, &initial, dt as f32, controller.turns_bodies());
+        Ok(Simulation {
+            world,
+            controller,
+            names: rig.names.clone(),
+            dt,
+            frame,
+            prev,
+            current,
+            next: vec![BodyTarget::default(); n],
+            aim,
+            tracker: ErrorTracker::new(rig.joint_count(), setup.metres_per_unit * 1000.0),
+            sq_errors: vec![0.0; rig.joint_count()],
+            diverged: None,
+            substeps_used: 0,
+            setup,
+            plan,
+        })
+    }
+
+    /// Advances one frame towards `next`, the capture's pose at the following frame, and
+    /// measures the error against it.
+    pub fn step(&mut self, next: JointFrame<'_>) -> Result<StepReport, Diverged> {
+        if let Some(frame) = self.diverged {
+            return Err(Diverged { frame });
+        }
+        let frame = self.frame + 1;
+        let targeting = Targeting { setup: &self.setup, plan: &self.plan, aim: &self.aim, dt: self.dt };
+        targeting.fill(&next, Some(&self.current), frame, &mut self.next);
+        if next.velocities.is_none() {
+            // A live source gives no velocities: now that frame f+1 is known, give frame f the
+            // central difference the controllers expect (the backward one lags half a frame).
+            let h2 = 2.0 * self.dt as f32;
+            for i in 0..self.plan.bodies.len() {
+                self.current[i].velocity = (self.next[i].com - self.prev[i].com) / h2;
+            }
+        }
+        let turn = self
+            .plan
+            .bodies
+            .iter()
+            .zip(self.current.iter().zip(&self.next))
+            .filter(|(b, _)| matches!(b.shape, BodyShape::Capsule { .. }))
+            .map(|(_, (c, n))| (n.rotation * c.rotation.inverse()).normalize().angle_between(Quat::IDENTITY))
+            .fold(0.0f32, f32::max);
+        let substeps = self.setup.substeps.for_rotation(turn);
+        let k = substeps as u32;
+        self.substeps_used += substeps as u64;
+        for (i, body) in self.plan.bodies.iter().enumerate() {
+            if !body.controlled {
+                self.world.set_control(i, Vec3::ZERO, Vec3::ZERO);
+                continue;
+            }
+            let state = self.world.state(i);
+            let t = StepTargets { prev: &self.prev[i], current: &self.current[i], next: &self.next[i] };
+            let force = self.controller.force(self.world.mass(i), &state, t, k);
+            let torque = match body.shape {
+                BodyShape::Capsule { .. } => self.world.inertia_times(i, self.controller.angular_acceleration(&state, t, k)),
+                BodyShape::Sphere { .. } => Vec3::ZERO,
+            };
+            self.world.set_control(i, force, torque);
+        }
+        self.world.step(substeps);
+        self.frame = frame;
+        std::mem::swap(&mut self.prev, &mut self.current);
+        std::mem::swap(&mut self.current, &mut self.next);
+        self.measure(next.positions)
+    }
+
+    /// Records the error against `positions` and checks for divergence.
+    fn measure(&mut self, positions: &[DVec3]) -> Result<StepReport, Diverged> {
+        let space = self.setup.space;
+        let limit = (DIVERGENCE_HEIGHTS * self.setup.figure_height / space.scale).powi(2);
+        let mut ok = true;
+        for (j, r) in self.plan.reference.iter().enumerate() {
+            let p = space.to_file(self.world.pose(r.body) * r.local);
+            let e2 = p.distance_squared(positions[j]);
+            ok &= e2.is_finite() && e2 < limit;
+            self.sq_errors[j] = e2;
+        }
+        for k in 0..self.world.link_count() {
+            let gap = f64::from(self.world.link_gap(k)) / space.scale;
+            ok &= gap.is_finite();
+            self.tracker.push_gap(gap);
+        }
+        if !ok {
+            self.diverged = Some(self.frame);
+            return Err(Diverged { frame: self.frame });
+        }
+        self.tracker.push_frame(self.frame, &self.sq_errors);
+        let mean = self.sq_errors.iter().sum::<f64>() / self.sq_errors.len().max(1) as f64;
+        Ok(StepReport { frame: self.frame, mean_sq_err: mean })
+    }
+
+    /// Physics substeps taken so far, over all frames.
+    pub fn substeps_used(&self) -> u64 {
+        self.substeps_used
+    }
+
+    /// The current distance between the two anchors of each link, file units.
+    pub fn link_gaps(&self) -> Vec<f64> {
+        (0..self.world.link_count()).map(|k| f64::from(self.world.link_gap(k)) / self.setup.space.scale).collect()
+    }
+
+    /// The file frame number of the current state.
+    pub fn frame(&self) -> usize {
+        self.frame
+    }
+
+    /// The latest squared error of each joint (BVH units²).
+    pub fn sq_errors(&self) -> &[f64] {
+        &self.sq_errors
+    }
+
+    /// Each joint's simulated position (its reference point), file units and axes.
+    pub fn reference_points(&self) -> Vec<DVec3> {
+        self.plan.reference.iter().map(|r| self.setup.space.to_file(self.world.pose(r.body) * r.local)).collect()
+    }
+
+    /// Every body's pose, file units and axes.
+    pub fn body_poses(&self) -> Vec<BodyPose> {
+        let space = self.setup.space;
+        self.plan
+            .bodies
+            .iter()
+            .enumerate()
+            .map(|(i, b)| {
+                let pose = self.world.pose(i);
+                let (half, radius) = match b.shape {
+                    BodyShape::Capsule { half, radius } => (half.as_dvec3() / space.scale, radius),
+                    BodyShape::Sphere { radius } => (DVec3::ZERO, radius),
+                };
+                BodyPose {
+                    joint: b.joint,
+                    base: b.base,
+                    origin: space.to_file(pose.translation),
+                    rotation: pose.rotation.as_dquat(),
+                    half,
+                    radius: f64::from(radius) / space.scale,
+                }
+            })
+            .collect()
+    }
+
+    /// The bodies' linear and angular momentum (simulation units), for force recording.
+    pub fn momenta(&self) -> Vec<(Vec3, Vec3)> {
+        (0..self.world.body_count())
+            .map(|i| {
+                let s: BodyState = self.world.state(i);
+                (s.velocity * self.world.mass(i), self.world.inertia_times(i, s.angular_velocity))
+            })
+            .collect()
+    }
+
+    /// The plan of bodies and links.
+    pub fn plan(&self) -> &BodyPlan {
+        &self.plan
+    }
+
+    /// The validated setup.
+    pub fn setup(&self) -> &RunSetup {
+        &self.setup
+    }
+
+    /// The metrics so far.
+    pub fn metrics(&self, wall_seconds: f64) -> Metrics {
+        self.tracker.finish(&self.names, self.dt, !self.plan.links.is_empty(), self.diverged, wall_seconds)
+    }
+}
+
+/// What turning joint frames into body targets needs.
+struct Targeting<'a> {
+    setup: &'a RunSetup,
+    plan: &'a BodyPlan,
+    aim: &'a [(Vec3, Quat)],
+    dt: f64,
+}
+
+impl Targeting<'_> {
+    /// Body targets for a joint frame at file frame `frame`; `previous` gives the frame before,
+    /// for backward-difference velocities when the source has none.
+    fn fill(&self, f: &JointFrame<'_>, previous: Option<&[BodyTarget]>, frame: usize, out: &mut [BodyTarget]) {
+        let space = &self.setup.space;
+        let kvc = self.setup.params.kvc;
+        for (i, b) in self.plan.bodies.iter().enumerate() {
+            let w = b.tip_weight();
+            let base = b.base.unwrap_or(b.joint);
+            let com = space.to_sim(f.positions[base] * (1.0 - w) + f.positions[b.joint] * w);
+            let raw_velocity = match f.velocities {
+                Some(v) => space.vector_to_sim(v[base] * (1.0 - w) + v[b.joint] * w),
+                None => previous.map_or(Vec3::ZERO, |p| (com - p[i].com) / self.dt as f32),
+            };
+            let scale = (kvc * self.setup.kv(b.joint, frame)) as f32;
+            let rotation = match (f.rotations, b.base) {
+                (Some(r), Some(a)) => r[a].as_quat(),
+                (Some(r), None) => r[b.joint].as_quat(),
+                (None, Some(a)) => {
+                    let (rest, q0) = self.aim[i];
+                    let dir = (f.positions[b.joint] - f.positions[a]).as_vec3().normalize_or_zero();
+                    Quat::from_rotation_arc((q0 * rest).normalize_or_zero(), dir) * q0
+                }
+                (None, None) => Quat::IDENTITY,
+            };
+            let rotation = match (previous, b.shape) {
+                (Some(p), BodyShape::Capsule { half, .. }) => without_twist_flip(p[i].rotation, rotation, half),
+                _ => rotation,
+            };
+            out[i] = BodyTarget { com, velocity: raw_velocity, scale, rotation };
+        }
+    }
+}
+
+/// A capsule's target orientation at the next frame, without a twist flip: when the capture
+/// turns the bone's frame by more than [`MAX_STEP_ROTATION`] in one frame (CMU's finger bases
+/// flip their twist by ~180°), only the swing that moves the bone's direction is kept and the
+/// twist carries over from `previous`. The bone's direction, and so every reference point,
+/// is unchanged.
+fn without_twist_flip(previous: Quat, next: Quat, axis: Vec3) -> Quat {
+    let step = next * previous.inverse();
+    let angle = step.normalize().angle_between(Quat::IDENTITY);
+    if angle <= MAX_STEP_ROTATION || axis.length_squared() == 0.0 {
+        return next;
+    }
+    let axis = axis.normalize();
+    (Quat::from_rotation_arc(previous * axis, next * axis) * previous).normalize()
+}

@@ -1,0 +1,215 @@
+//! The Rapier world for one run: bodies, ground and links built from a [`BodyPlan`], and the
+//! few operations the simulation loop needs (state, forces, one step, joint gaps).
+
+use crate::body_plan::{BodyPlan, BodyShape, BodySpec};
+use crate::controller::BodyState;
+use crate::setup::RunSetup;
+use glam::{Quat, Vec3};
+use rapier3d::na::Unit;
+use rapier3d::prelude::*;
+
+/// Body colliders touch the ground only; ground touches bodies only.
+const BODY_GROUPS: InteractionGroups = InteractionGroups::new(Group::GROUP_1, Group::GROUP_2, InteractionTestMode::And);
+const GROUND_GROUPS: InteractionGroups = InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
+
+/// Biased solver sweeps per substep: a second one halves joint drift at no measurable cost.
+const PGS_ITERATIONS: usize = 2;
+
+/// A body's initial pose and velocity.
+#[derive(Debug, Clone, Copy)]
+pub struct InitialBody {
+    /// Centre of mass.
+    pub com: Vec3,
+    /// Orientation.
+    pub rotation: Quat,
+    /// Centre-of-mass velocity.
+    pub velocity: Vec3,
+    /// Angular velocity.
+    pub angular_velocity: Vec3,
+}
+
+/// All of Rapier's state for one run.
+pub struct PhysicsWorld {
+    gravity: Vector,
+    params: IntegrationParameters,
+    pipeline: PhysicsPipeline,
+    islands: IslandManager,
+    broad_phase: BroadPhaseBvh,
+    narrow_phase: NarrowPhase,
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    ccd: CCDSolver,
+    handles: Vec<RigidBodyHandle>,
+    links: Vec<ImpulseJointHandle>,
+}
+
+impl std::fmt::Debug for PhysicsWorld {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PhysicsWorld").field("bodies", &self.handles.len()).field("links", &self.links.len()).finish()
+    }
+}
+
+fn mass_properties(spec: &BodySpec) -> MassProperties {
+    let mut props = match spec.shape {
+        BodyShape::Sphere { radius } => MassProperties::from_ball(1.0, radius),
+        BodyShape::Capsule { half, radius } => MassProperties::from_capsule(1.0, -half, half, radius),
+    };
+    props.set_mass(spec.shape_mass as f32, true);
+    if spec.extra_mass > 0.0 {
+        props += MassProperties::new(spec.joint_point(), spec.extra_mass as f32, Vec3::ZERO);
+    }
+    props
+}
+
+fn collider(spec: &BodySpec) -> ColliderBuilder {
+    match spec.shape {
+        BodyShape::Sphere { radius } => ColliderBuilder::ball(radius),
+        BodyShape::Capsule { half, radius } => ColliderBuilder::capsule_from_endpoints(-half, half, radius),
+    }
+}
+
+impl PhysicsWorld {
+    /// Builds the world. `initial[i]` is body `i`'s starting state; `turns_bodies` says whether
+    /// the controller commands torques (its bodies then have gyroscopic forces cancelled).
+    pub fn new(plan: &BodyPlan, setup: &RunSetup, initial: &[InitialBody], dt: f32, turns_bodies: bool) -> PhysicsWorld {
+        let up = setup.space.up_vector();
+        let mut params = IntegrationParameters::default();
+        params.dt = dt;
+        params.num_solver_iterations = setup.substeps.for_rotation(0.0);
+        params.num_internal_pgs_iterations = PGS_ITERATIONS;
+        // Rapier's tolerances are in metres; scale them with the figure (BVH units are ~17× larger).
+        params.length_unit = (setup.figure_height / 1.7) as f32;
+        let mut w = PhysicsWorld {
+            gravity: -up * setup.gravity as f32,
+            params,
+            pipeline: PhysicsPipeline::new(),
+            islands: IslandManager::new(),
+            broad_phase: BroadPhaseBvh::new(),
+            narrow_phase: NarrowPhase::new(),
+            bodies: RigidBodySet::new(),
+            colliders: ColliderSet::new(),
+            impulse_joints: ImpulseJointSet::new(),
+            multibody_joints: MultibodyJointSet::new(),
+            soft_bodies: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+            handles: Vec::with_capacity(plan.bodies.len()),
+            links: Vec::with_capacity(plan.links.len()),
+        };
+        for (spec, init) in plan.bodies.iter().zip(initial) {
+            let origin = init.com - init.rotation * spec.local_com();
+            let body = RigidBodyBuilder::dynamic()
+                .pose(Pose::from_parts(origin, init.rotation))
+                .linvel(init.velocity)
+                .angvel(init.angular_velocity)
+                .can_sleep(false)
+                .linear_damping(0.0)
+                .angular_damping(0.0)
+                .gyroscopic_forces_enabled(!(turns_bodies && spec.controlled))
+                .additional_mass_properties(mass_properties(spec));
+            let h = w.bodies.insert(body);
+            if let Some(ground) = setup.ground {
+                let c = collider(spec).density(0.0).friction(ground.friction).collision_groups(BODY_GROUPS);
+                w.colliders.insert_with_parent(c, h, &mut w.bodies);
+            }
+            w.bodies[h].recompute_mass_properties_from_colliders(&w.colliders);
+            w.handles.push(h);
+        }
+        if let Some(ground) = setup.ground {
+            let plane = ColliderBuilder::halfspace(Unit::new_unchecked(up))
+                .translation(up * ground.height)
+                .friction(ground.friction)
+                .collision_groups(GROUND_GROUPS);
+            w.colliders.insert(plane);
+        }
+        for link in &plan.links {
+            let (p, c) = (w.handles[link.parent], w.handles[link.child]);
+            let joint: GenericJoint = if link.fixed {
+                let relative = initial[link.parent].rotation.inverse() * initial[link.child].rotation;
+                FixedJointBuilder::new()
+                    .local_frame1(Pose::from_parts(link.parent_anchor, relative))
+                    .local_frame2(Pose::from_translation(link.child_anchor))
+                    .contacts_enabled(false)
+                    .into()
+            } else {
+                SphericalJointBuilder::new()
+                    .local_anchor1(link.parent_anchor)
+                    .local_anchor2(link.child_anchor)
+                    .contacts_enabled(false)
+                    .into()
+            };
+            w.links.push(w.impulse_joints.insert(p, c, joint, true));
+        }
+        w
+    }
+
+    /// Number of bodies.
+    pub fn body_count(&self) -> usize {
+        self.handles.len()
+    }
+
+    /// Body `i`'s state.
+    pub fn state(&self, i: usize) -> BodyState {
+        let b = &self.bodies[self.handles[i]];
+        BodyState { com: b.center_of_mass(), velocity: b.linvel(), rotation: *b.rotation(), angular_velocity: b.angvel() }
+    }
+
+    /// Body `i`'s frame: origin and orientation.
+    pub fn pose(&self, i: usize) -> Pose {
+        *self.bodies[self.handles[i]].position()
+    }
+
+    /// Body `i`'s mass.
+    pub fn mass(&self, i: usize) -> f32 {
+        self.bodies[self.handles[i]].mass()
+    }
+
+    /// Body `i`'s world inertia applied to `v`.
+    pub fn inertia_times(&self, i: usize, v: Vec3) -> Vec3 {
+        self.bodies[self.handles[i]].mass_properties().effective_angular_inertia() * v
+    }
+
+    /// Sets the force and torque body `i` receives during the next step (and only then).
+    pub fn set_control(&mut self, i: usize, force: Vec3, torque: Vec3) {
+        let b = &mut self.bodies[self.handles[i]];
+        b.reset_forces(false);
+        b.reset_torques(false);
+        b.add_force(force, false);
+        b.add_torque(torque, false);
+    }
+
+    /// Advances one frame in `substeps` substeps.
+    pub fn step(&mut self, substeps: usize) {
+        self.params.num_solver_iterations = substeps;
+        self.pipeline.step(
+            self.gravity,
+            &self.params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.impulse_joints,
+            &mut self.multibody_joints,
+            &mut self.soft_bodies,
+            &mut self.ccd,
+            &(),
+            &(),
+        );
+    }
+
+    /// Distance between the two anchor points of link `k` (simulation units).
+    pub fn link_gap(&self, k: usize) -> f32 {
+        let Some(j) = self.impulse_joints.get(self.links[k]) else { return 0.0 };
+        let a = self.bodies[j.body1()].position() * j.data.local_anchor1();
+        let b = self.bodies[j.body2()].position() * j.data.local_anchor2();
+        a.distance(b)
+    }
+
+    /// Number of links.
+    pub fn link_count(&self) -> usize {
+        self.links.len()
+    }
+}
