@@ -3,6 +3,8 @@
 //!
 //! This facade re-exports the workspace's crates:
 //! - [`bvh`]: parsing, forward kinematics and writing of BVH captures;
+//! - [`sim`]: the Rapier-based controlled skeleton, controllers and error metrics;
+//! - [`plot`]: PNG line plots;
 //! - [`output`]: output files written atomically.
 //!
 //! ```
@@ -13,3 +15,5 @@
 
 pub use mocapsim_bvh as bvh;
 pub use mocapsim_output as output;
+pub use mocapsim_plot as plot;
+pub use mocapsim_sim as sim;

@@ -34,7 +34,11 @@ fn percentile(sorted: &[f64], q: f64) -> f64 {
     sorted[k]
 }
 
-/// Checks frame 0 for an added T-pose.
+/// Frames examined by [`detect_tpose`]: a T-pose is a property of frame 0, and two seconds of
+/// motion at 120 fps give a fair "typical" frame-to-frame change.
+pub const TPOSE_WINDOW: usize = 241;
+
+/// Checks frame 0 for an added T-pose (looking at the first [`TPOSE_WINDOW`] frames).
 pub fn detect_tpose(kin: &Kinematics<'_>) -> TPoseCheck {
     let bvh = kin.bvh();
     let m = &bvh.motion;
@@ -47,8 +51,8 @@ pub fn detect_tpose(kin: &Kinematics<'_>) -> TPoseCheck {
     let mut pose = Pose::default();
     let mut size: f64 = 0.0;
     let mut previous: Vec<DVec3> = Vec::new();
-    let mut steps = Vec::with_capacity(m.frame_count());
-    for f in 0..m.frame_count() {
+    let mut steps = Vec::with_capacity(TPOSE_WINDOW);
+    for f in 0..m.frame_count().min(TPOSE_WINDOW) {
         kin.pose_into(f, &mut pose);
         let (lo, hi) = bounds(&pose.positions);
         size = size.max((hi - lo).max_element());
@@ -153,13 +157,22 @@ fn name_matches(name: &str, words: &[&str]) -> bool {
     words.iter().any(|w| n.contains(w))
 }
 
+/// Up to 200 poses spread over the capture (the rest pose when it has no frames), which the
+/// up-axis and unit guesses look at.
+pub fn sample_poses(kin: &Kinematics<'_>) -> Vec<Pose> {
+    let frames = sample_frames(kin.bvh().motion.frame_count(), 200);
+    if frames.is_empty() { vec![kin.rest_pose()] } else { frames.iter().map(|&f| kin.pose(f)).collect() }
+}
+
 /// Guesses the up axis from the motion: the direction from the feet to the head when joints
 /// are named so (`head`, `foot`/`toe`/`ankle`), else the axis along which the body's extent is
 /// largest in the median frame, taken as positive.
 pub fn guess_up_axis(kin: &Kinematics<'_>) -> UpAxis {
-    let bvh = kin.bvh();
-    let frames = sample_frames(bvh.motion.frame_count(), 200);
-    let poses: Vec<Pose> = if frames.is_empty() { vec![kin.rest_pose()] } else { frames.iter().map(|&f| kin.pose(f)).collect() };
+    up_axis_from(kin.bvh(), &sample_poses(kin))
+}
+
+/// [`guess_up_axis`] on poses already sampled by [`sample_poses`].
+pub fn up_axis_from(bvh: &crate::Bvh, poses: &[Pose]) -> UpAxis {
     let skeleton = &bvh.skeleton;
     let named = |words: &[&str]| -> Vec<usize> {
         skeleton.joint_indices().filter(|&i| name_matches(&skeleton.joint(i).name, words)).collect()
@@ -168,7 +181,7 @@ pub fn guess_up_axis(kin: &Kinematics<'_>) -> UpAxis {
     let feet = named(&["foot", "toe", "ankle"]);
     if !heads.is_empty() && !feet.is_empty() {
         let mut dir = DVec3::ZERO;
-        for p in &poses {
+        for p in poses {
             let head = heads.iter().map(|&i| p.positions[i]).sum::<DVec3>() / heads.len() as f64;
             let foot = feet.iter().map(|&i| p.positions[i]).sum::<DVec3>() / feet.len() as f64;
             dir += head - foot;
@@ -179,7 +192,7 @@ pub fn guess_up_axis(kin: &Kinematics<'_>) -> UpAxis {
         }
     }
     let mut extents: [Vec<f64>; 3] = Default::default();
-    for p in &poses {
+    for p in poses {
         let (lo, hi) = bounds(&p.positions);
         for (k, e) in extents.iter_mut().enumerate() {
             e.push(hi[k] - lo[k]);
@@ -228,21 +241,19 @@ const TYPICAL_HEIGHT_M: f64 = 1.7;
 /// inches, centimetres, millimetres) that brings it closest to 1.7 m, provided that gives
 /// 0.5–3.5 m; else the scale that makes it exactly 1.7 m.
 pub fn guess_units(kin: &Kinematics<'_>, up: UpAxis) -> UnitGuess {
-    let bvh = kin.bvh();
-    let frames = sample_frames(bvh.motion.frame_count(), 200);
+    units_from(&sample_poses(kin), up)
+}
+
+/// [`guess_units`] on poses already sampled by [`sample_poses`].
+pub fn units_from(poses: &[Pose], up: UpAxis) -> UnitGuess {
     let k = up.axis.index();
-    let mut heights: Vec<f64> = if frames.is_empty() {
-        let (lo, hi) = bounds(&kin.rest_pose().positions);
-        vec![hi[k] - lo[k]]
-    } else {
-        frames
-            .iter()
-            .map(|&f| {
-                let (lo, hi) = bounds(&kin.pose(f).positions);
-                hi[k] - lo[k]
-            })
-            .collect()
-    };
+    let mut heights: Vec<f64> = poses
+        .iter()
+        .map(|p| {
+            let (lo, hi) = bounds(&p.positions);
+            hi[k] - lo[k]
+        })
+        .collect();
     heights.sort_by(f64::total_cmp);
     let height = percentile(&heights, 0.95);
     let misfit = |scale: f64| (height * scale / TYPICAL_HEIGHT_M).ln().abs();

@@ -25,7 +25,7 @@ mod parse;
 mod skeleton;
 mod write;
 
-pub use analysis::{detect_tpose, guess_units, guess_up_axis, TPoseCheck, UnitGuess, UpAxis};
+pub use analysis::{detect_tpose, guess_units, guess_up_axis, sample_poses, units_from, up_axis_from, TPoseCheck, UnitGuess, UpAxis, TPOSE_WINDOW};
 pub use capture::{Capture, CaptureOptions, TPosePolicy};
 pub use channel::{Axis, Channel, UnknownChannel};
 pub use error::{BvhError, ParseError};

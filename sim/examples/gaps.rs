@@ -6,7 +6,7 @@ fn main() {
     let file = std::env::args().nth(1).expect("file");
     let threshold: f64 = std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(0.5);
     let capture = PreparedCapture::new(&Capture::load(&file, CaptureOptions::default()).unwrap());
-    let config = SimConfig::default();
+    let config = SimConfig { ground: std::env::args().nth(3).is_none(), ..SimConfig::default() };
     let frame = |k: usize| JointFrame { positions: capture.positions(k), rotations: Some(capture.rotations(k)), velocities: None };
     let mut sim = Simulation::new(&capture, &config, frame(0)).unwrap();
     let mm = sim.setup().metres_per_unit * 1000.0;

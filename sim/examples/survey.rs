@@ -48,7 +48,7 @@ fn main() {
                 Ok(out) => {
                     let m = &out.metrics;
                     println!(
-                        "{:<28} {:<12} {:<6} e2={:<10.5} var={:<10.4} mm={:<8.2} gap={:<8.3} div={:?} slope={:.2e} frames={} {:.1} us/frame bodies={} substeps={:.2}",
+                        "{:<28} {:<12} {:<6} e2={:<10.5} var={:<10.4} mm={:<8.2} gap={:<8.3} div={:?} slope={:.2e} frames={} {:.1} us/frame bodies={} substeps={:.2} colliders={}",
                         file.rsplit('/').next().unwrap_or(file),
                         model.name(),
                         cfg.controller.name(),
@@ -62,6 +62,7 @@ fn main() {
                         m.wall_seconds * 1e6 / m.frames.max(1) as f64,
                         out.info.bodies,
                         out.info.mean_substeps,
+                        out.info.ground_colliders,
                     );
                     if let Some(w) = &m.worst { println!("    worst {} at {} e2={:.4}", w.joint, w.frame, w.sq_err); }
                 }

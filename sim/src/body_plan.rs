@@ -2,7 +2,8 @@
 //! and how they are linked — before any physics object exists.
 //!
 //! - `independent`: a sphere at every joint.
-//! - `skeleton` and `constrained`: a sphere at every root and a capsule for every bone, from
+//! - `skeleton` and `constrained`: a sphere at every root (and at every joint whose position
+//!   channels move it relative to its parent) and a capsule for every bone, from
 //!   the parent joint `a` to the joint `b`. The capsule's frame is `a`'s frame (so its target
 //!   orientation is `a`'s world rotation) and its origin is the bone's midpoint. The body of
 //!   joint `b` is that capsule; `b`'s reference point is the capsule's end at `b`.
@@ -17,10 +18,17 @@
 //! it. A mass given for it is added as a point mass there, so the paper's zombie masses keep
 //! their meaning.
 
-use crate::config::BodyModel;
+use crate::config::{BodyModel, ControllerKind};
 use crate::prepared::PreparedCapture;
 use crate::setup::{ConfigError, RunSetup};
 use glam::Vec3;
+
+/// With the `pd` controller tracking every body, a body whose target never comes within this
+/// fraction of the figure's height of the floor cannot touch it (its tracking error is below a
+/// millimetre, a scaled velocity moves it by centimetres), so it gets no ground collider and
+/// collision detection skips it. Under the paper's law, or with uncontrolled or locked joints,
+/// bodies leave their targets and every body collides.
+pub const GROUND_MARGIN: f64 = 0.25;
 
 /// Bones shorter than this fraction of the figure's height count as zero-length.
 pub const ZERO_LENGTH_FRACTION: f64 = 1e-3;
@@ -57,6 +65,8 @@ pub struct BodySpec {
     pub extra_mass: f64,
     /// Whether the controller drives it.
     pub controlled: bool,
+    /// Whether it has a collider for the ground (see [`GROUND_MARGIN`]).
+    pub ground_contact: bool,
 }
 
 impl BodySpec {
@@ -137,7 +147,7 @@ impl BodyPlan {
         let scale = setup.space.scale;
         let radius = setup.body_radius as f32;
         let min_len = ZERO_LENGTH_FRACTION * setup.figure_height;
-        let merged = |j: usize| capture.parent[j].is_some() && capture.bone_offset[j].length() * scale < min_len;
+        let merged = |j: usize| capture.parent[j].is_some() && !capture.floating[j] && capture.bone_offset[j].length() * scale < min_len;
         let mut bodies: Vec<BodySpec> = Vec::new();
         let mut body_of_joint = vec![None; n];
         let mut reference = Vec::with_capacity(n);
@@ -169,13 +179,15 @@ impl BodyPlan {
             }
             let base = match setup.model {
                 BodyModel::Independent => None,
+                BodyModel::Skeleton | BodyModel::Constrained if capture.floating[j] => None,
                 BodyModel::Skeleton | BodyModel::Constrained => capture.parent[j],
             };
             let shape = match base {
                 None => BodyShape::Sphere { radius },
                 Some(_) => BodyShape::Capsule { half: (capture.bone_offset[j] * scale * 0.5).as_vec3(), radius },
             };
-            let spec = BodySpec { joint: j, base, shape, shape_mass: mass.unwrap_or(1.0), extra_mass: 0.0, controlled: setup.joints[j].controlled };
+            let ground_contact = needs_ground(capture, setup, base.unwrap_or(j), j);
+            let spec = BodySpec { joint: j, base, shape, shape_mass: mass.unwrap_or(1.0), extra_mass: 0.0, controlled: setup.joints[j].controlled, ground_contact };
             body_of_joint[j] = Some(bodies.len());
             reference.push(RefPoint { body: bodies.len(), local: spec.joint_point() });
             bodies.push(spec);
@@ -200,4 +212,24 @@ impl BodyPlan {
         };
         Ok(BodyPlan { bodies, links, reference, body_of_joint })
     }
+}
+
+/// Whether the body spanning joints `a` to `b` may touch the ground (see [`GROUND_MARGIN`]).
+fn needs_ground(capture: &PreparedCapture, setup: &RunSetup, a: usize, b: usize) -> bool {
+    let Some(ground) = setup.ground else { return false };
+    let tracked = setup.params.controller == ControllerKind::Pd && setup.joints.iter().all(|j| j.controlled && !j.locked);
+    if !tracked {
+        return true;
+    }
+    let up = setup.space.up.vector();
+    let reach = GROUND_MARGIN * setup.figure_height / setup.space.scale;
+    let lowest = setup
+        .frames
+        .clone()
+        .map(|k| {
+            let p = capture.positions(k);
+            p[a].dot(up).min(p[b].dot(up))
+        })
+        .fold(f64::INFINITY, f64::min);
+    lowest - ground.floor_units < reach
 }

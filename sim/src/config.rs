@@ -125,6 +125,10 @@ pub struct SimConfig {
     pub position_channels: PositionChannels,
     /// Whether a leading T-pose frame is dropped.
     pub tpose: TPosePolicy,
+    /// A `tuned.json` whose parameters fill in what a scenario file leaves out (resolved by
+    /// [`crate::Scenario::load`], relative to the scenario's folder; ignored by runs).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub params: Option<std::path::PathBuf>,
 }
 
 impl Default for SimConfig {
@@ -150,6 +154,7 @@ impl Default for SimConfig {
             scale: Vec::new(),
             position_channels: PositionChannels::default(),
             tpose: TPosePolicy::default(),
+            params: None,
         }
     }
 }
@@ -170,15 +175,17 @@ pub struct ControlParams {
 }
 
 impl ControlParams {
-    /// The defaults for a controller and body model: the paper's tuned Table 1 values for
-    /// `paper` (their Kvc converted per-frame velocities to per-second, so Kvc = 1 here), and
-    /// mocapsim's tuned gains for `pd`.
-    pub fn defaults(controller: ControllerKind, model: BodyModel) -> ControlParams {
+    /// The defaults for a controller and body model, for a capture stepped every `frame_time`
+    /// seconds: the paper's tuned Table 1 values for `paper` (their Kvc converted per-frame
+    /// velocities to per-second, so Kvc = 1 here), and for `pd` a Kf of 60/s, lowered on
+    /// slow captures to 0.75 × the frame rate so the per-frame loop stays well damped (it is
+    /// stable only for `Kf·h < 1.66` with `Kp = Kf²/4`).
+    pub fn defaults(controller: ControllerKind, model: BodyModel, frame_time: f64) -> ControlParams {
         let (kf, order) = match (controller, model) {
             (ControllerKind::Paper, BodyModel::Independent) => (98.5331, 5),
             (ControllerKind::Paper, BodyModel::Skeleton) => (32.5875, 5),
             (ControllerKind::Paper, BodyModel::Constrained) => (24.1933, 3),
-            (ControllerKind::Pd, _) => (PD_DEFAULT_KF, 3),
+            (ControllerKind::Pd, _) => (PD_DEFAULT_KF.min(PD_MAX_KF_PER_FPS / frame_time), 3),
         };
         ControlParams { controller, kf, kvc: 1.0, order, kp: kf * kf / 4.0 }
     }
@@ -187,10 +194,14 @@ impl ControlParams {
 /// The `pd` controller's default velocity gain (1/s).
 pub const PD_DEFAULT_KF: f64 = 60.0;
 
+/// The largest default `pd` gain as a multiple of the frame rate.
+pub const PD_MAX_KF_PER_FPS: f64 = 0.75;
+
 impl SimConfig {
-    /// The controller parameters, with the controller's defaults filling what is unset.
-    pub fn control_params(&self) -> ControlParams {
-        let d = ControlParams::defaults(self.controller, self.model);
+    /// The controller parameters for a capture stepped every `frame_time` seconds, with the
+    /// controller's defaults filling what is unset.
+    pub fn control_params(&self, frame_time: f64) -> ControlParams {
+        let d = ControlParams::defaults(self.controller, self.model, frame_time);
         let kf = self.kf.unwrap_or(d.kf);
         ControlParams {
             controller: self.controller,

@@ -2,7 +2,23 @@
 //! and shared by every run on it (the tuner runs hundreds).
 
 use glam::{DQuat, DVec3};
-use mocapsim_bvh::{Axis, Capture, Pose, UnitGuess, UpAxis};
+use mocapsim_bvh::{sample_poses, units_from, up_axis_from, Axis, Capture, Pose, UnitGuess, UpAxis};
+
+/// A joint whose local translation strays more than this fraction of the figure's height from
+/// its first value is floating.
+pub const FLOATING_TOLERANCE: f64 = 1e-3;
+
+/// The figure's largest extent over sampled poses.
+fn samples_height(samples: &[Pose]) -> f64 {
+    samples
+        .iter()
+        .map(|p| {
+            let lo = p.positions.iter().fold(DVec3::splat(f64::INFINITY), |a, &b| a.min(b));
+            let hi = p.positions.iter().fold(DVec3::splat(f64::NEG_INFINITY), |a, &b| a.max(b));
+            (hi - lo).max_element()
+        })
+        .fold(0.0, f64::max)
+}
 
 /// World positions and orientations of every joint (End Sites left out) for every motion frame,
 /// in the file's units and axes, plus what was guessed about the capture.
@@ -19,6 +35,10 @@ pub struct PreparedCapture {
     /// Each joint's local translation at the first motion frame (its OFFSET, or the position
     /// channels' value), which sets its bone's length.
     pub bone_offset: Vec<DVec3>,
+    /// Joints whose position channels move them relative to their parent during the motion
+    /// (a root's translation carried by a child joint): no rigid bone can span them, so they
+    /// get free bodies of their own, like roots.
+    pub floating: Vec<bool>,
     /// File frame number of motion frame 0.
     pub first_frame: usize,
     /// Seconds per frame.
@@ -54,12 +74,23 @@ impl PreparedCapture {
             rotations.extend(entries.iter().map(|&e| pose.rotations[e]));
         }
         let first_row = if range.is_empty() { None } else { Some(capture.bvh.motion.frame(range.start)) };
-        let bone_offset = entries
+        let bone_offset: Vec<DVec3> = entries
             .iter()
             .map(|&e| first_row.map_or(sk.joint(e).offset, |row| kin.local_transform(e, row).0))
             .collect();
-        let up_guess = capture.guess_up_axis();
-        let units_by_axis = [Axis::X, Axis::Y, Axis::Z].map(|axis| capture.guess_units(UpAxis { axis, negative: false }));
+        let samples = sample_poses(&kin);
+        let up_guess = up_axis_from(&capture.bvh, &samples);
+        let floating = entries
+            .iter()
+            .zip(&bone_offset)
+            .map(|(&e, first): (&usize, &DVec3)| {
+                let joint = sk.joint(e);
+                let moves = joint.channels.iter().any(|c| c.is_position());
+                let tolerance = FLOATING_TOLERANCE * samples_height(&samples);
+                moves && range.clone().any(|f| kin.local_transform(e, capture.bvh.motion.frame(f)).0.distance(*first) > tolerance)
+            })
+            .collect();
+        let units_by_axis = [Axis::X, Axis::Y, Axis::Z].map(|axis| units_from(&samples, UpAxis { axis, negative: false }));
         let units_guess = units_by_axis[up_guess.axis.index()].clone();
         PreparedCapture {
             source: String::new(),
@@ -67,6 +98,7 @@ impl PreparedCapture {
             parent: entries.iter().map(|&e| sk.joint(e).parent.map(|p| joint_of_entry[p])).collect(),
             has_rotation: entries.iter().map(|&e| sk.joint(e).channels.iter().any(|c| c.is_rotation())).collect(),
             bone_offset,
+            floating,
             first_frame: range.start,
             frame_time: capture.bvh.motion.frame_time(),
             up_guess,

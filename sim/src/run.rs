@@ -53,6 +53,8 @@ pub struct RunInfo {
     pub links: usize,
     /// Number of fixed links.
     pub fixed_links: usize,
+    /// Bodies with a ground collider (only those that come near the floor, see the README).
+    pub ground_colliders: usize,
     /// Joints without a body of their own (zero-length bones).
     pub merged_joints: Vec<String>,
     /// First and last file frame numbers simulated.
@@ -183,6 +185,7 @@ fn run_info(capture: &PreparedCapture, setup: &RunSetup, sim: &Simulation) -> Ru
         bodies: plan.bodies.len(),
         links: plan.links.len(),
         fixed_links: plan.links.iter().filter(|l| l.fixed).count(),
+        ground_colliders: if setup.ground.is_some() { plan.bodies.iter().filter(|b| b.ground_contact).count() } else { 0 },
         merged_joints: (0..capture.joint_count()).filter(|&j| plan.body_of_joint[j].is_none()).map(|j| capture.names[j].clone()).collect(),
         frame_range: [capture.first_frame + setup.frames.start, capture.first_frame + setup.frames.end - 1],
         frame_time: capture.frame_time,

@@ -106,7 +106,7 @@ pub const BODY_RADIUS_FRACTION: f64 = 0.0175;
 impl RunSetup {
     /// Checks `config` against `capture`.
     pub fn new(config: &SimConfig, capture: &PreparedCapture) -> Result<RunSetup, ConfigError> {
-        let params = config.control_params();
+        let params = config.control_params(capture.frame_time);
         check_positive("kf", params.kf)?;
         check_finite("kvc", params.kvc)?;
         check_finite("kp", params.kp)?;

@@ -181,6 +181,12 @@ impl Simulation {
     /// Advances one frame towards `next`, the capture's pose at the following frame, and
     /// measures the error against it.
     pub fn step(&mut self, next: JointFrame<'_>) -> Result<StepReport, Diverged> {
+        self.step_towards(next, next.positions)
+    }
+
+    /// Advances one frame towards the targets `next` and measures the error against `truth`
+    /// (the capture's joint positions at that frame, when the targets were cleaned of a glitch).
+    pub fn step_towards(&mut self, next: JointFrame<'_>, truth: &[DVec3]) -> Result<StepReport, Diverged> {
         if let Some(frame) = self.diverged {
             return Err(Diverged { frame });
         }
@@ -224,7 +230,7 @@ impl Simulation {
         self.frame = frame;
         std::mem::swap(&mut self.prev, &mut self.current);
         std::mem::swap(&mut self.current, &mut self.next);
-        self.measure(next.positions)
+        self.measure(truth)
     }
 
     /// Records the error against `positions` and checks for divergence.

@@ -15,6 +15,10 @@ const GROUND_GROUPS: InteractionGroups = InteractionGroups::new(Group::GROUP_2, 
 /// Biased solver sweeps per substep: a second one halves joint drift at no measurable cost.
 const PGS_ITERATIONS: usize = 2;
 
+/// Sweeps on demanding frames (more than two substeps: fast turns, or a glitch of the capture
+/// that the links must be held through).
+const PGS_ITERATIONS_DEMANDING: usize = 4;
+
 /// A body's initial pose and velocity.
 #[derive(Debug, Clone, Copy)]
 pub struct InitialBody {
@@ -82,6 +86,8 @@ impl PhysicsWorld {
         params.num_internal_pgs_iterations = PGS_ITERATIONS;
         // Rapier's tolerances are in metres; scale them with the figure (BVH units are ~17× larger).
         params.length_unit = (setup.figure_height / 1.7) as f32;
+        // The ground is a half-space, which nothing can tunnel through; CCD would only cost time.
+        params.max_ccd_substeps = 0;
         let mut w = PhysicsWorld {
             gravity: -up * setup.gravity as f32,
             params,
@@ -110,7 +116,7 @@ impl PhysicsWorld {
                 .gyroscopic_forces_enabled(!(turns_bodies && spec.controlled))
                 .additional_mass_properties(mass_properties(spec));
             let h = w.bodies.insert(body);
-            if let Some(ground) = setup.ground {
+            if let Some(ground) = setup.ground.filter(|_| spec.ground_contact) {
                 let c = collider(spec).density(0.0).friction(ground.friction).collision_groups(BODY_GROUPS);
                 w.colliders.insert_with_parent(c, h, &mut w.bodies);
             }
@@ -183,6 +189,7 @@ impl PhysicsWorld {
     /// Advances one frame in `substeps` substeps.
     pub fn step(&mut self, substeps: usize) {
         self.params.num_solver_iterations = substeps;
+        self.params.num_internal_pgs_iterations = if substeps > 2 { PGS_ITERATIONS_DEMANDING } else { PGS_ITERATIONS };
         self.pipeline.step(
             self.gravity,
             &self.params,

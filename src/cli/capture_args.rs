@@ -33,37 +33,53 @@ pub enum TPoseArg {
 pub struct CaptureArgs {
     /// The BVH file.
     pub file: PathBuf,
-    /// How position channel values combine with the joints' OFFSETs.
-    #[arg(long, value_enum, default_value_t = PositionChannelsArg::Auto)]
-    pub position_channels: PositionChannelsArg,
-    /// Keep or drop frame 0 when it is a T-pose added by the BVH conversion (CMU's is).
-    #[arg(long, value_enum, default_value_t = TPoseArg::Auto)]
-    pub tpose: TPoseArg,
+    /// How position channel values combine with the joints' OFFSETs [default: auto].
+    #[arg(long, value_enum)]
+    pub position_channels: Option<PositionChannelsArg>,
+    /// Keep or drop frame 0 when it is a T-pose added by the BVH conversion (CMU's is)
+    /// [default: auto].
+    #[arg(long, value_enum)]
+    pub tpose: Option<TPoseArg>,
     /// Accept a `Frames:` header that disagrees with the data, keeping the frames present.
     #[arg(long)]
     pub frames_from_data: bool,
 }
 
 impl CaptureArgs {
-    /// The validated options these flags stand for.
-    pub fn options(&self) -> CaptureOptions {
+    /// The position-channel rule given on the command line, if any.
+    pub fn position_channels(&self) -> Option<PositionChannels> {
+        self.position_channels.map(|p| match p {
+            PositionChannelsArg::Auto => PositionChannels::Auto,
+            PositionChannelsArg::Replace => PositionChannels::Replace,
+            PositionChannelsArg::Add => PositionChannels::Add,
+        })
+    }
+
+    /// The T-pose policy given on the command line, if any.
+    pub fn tpose(&self) -> Option<TPosePolicy> {
+        self.tpose.map(|t| match t {
+            TPoseArg::Auto => TPosePolicy::Auto,
+            TPoseArg::Keep => TPosePolicy::Keep,
+            TPoseArg::Drop => TPosePolicy::Drop,
+        })
+    }
+
+    /// The validated options these flags stand for, over `base` for what they leave unset.
+    pub fn options_over(&self, base: CaptureOptions) -> CaptureOptions {
         CaptureOptions {
-            position_channels: match self.position_channels {
-                PositionChannelsArg::Auto => PositionChannels::Auto,
-                PositionChannelsArg::Replace => PositionChannels::Replace,
-                PositionChannelsArg::Add => PositionChannels::Add,
-            },
-            tpose: match self.tpose {
-                TPoseArg::Auto => TPosePolicy::Auto,
-                TPoseArg::Keep => TPosePolicy::Keep,
-                TPoseArg::Drop => TPosePolicy::Drop,
-            },
+            position_channels: self.position_channels().unwrap_or(base.position_channels),
+            tpose: self.tpose().unwrap_or(base.tpose),
             frame_count: if self.frames_from_data { FrameCount::FromData } else { FrameCount::Strict },
         }
     }
 
-    /// Reads and parses the capture.
+    /// Reads and parses the capture with these flags over the defaults.
     pub fn load(&self) -> Result<Capture, CliError> {
-        Ok(Capture::load(&self.file, self.options())?)
+        self.load_with(CaptureOptions::default())
+    }
+
+    /// Reads and parses the capture with these flags over `base`.
+    pub fn load_with(&self, base: CaptureOptions) -> Result<Capture, CliError> {
+        Ok(Capture::load(&self.file, self.options_over(base))?)
     }
 }

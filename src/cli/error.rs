@@ -2,7 +2,8 @@
 
 use std::process::ExitCode;
 
-/// A failed command. Bad input (files, flags, values) exits with 2; anything else with 1.
+/// A failed command. Bad input (files, flags, values) exits with 2, a diverged simulation with
+/// 3, anything else with 1.
 #[derive(Debug, thiserror::Error)]
 pub enum CliError {
     /// The user's input is wrong: a malformed file, a bad value, a missing file.
@@ -11,6 +12,9 @@ pub enum CliError {
     /// The command could not finish for another reason (an output file could not be written…).
     #[error("{0}")]
     Failed(String),
+    /// The simulation diverged (its results were still written); exits with 3.
+    #[error("{0}")]
+    Diverged(String),
 }
 
 impl CliError {
@@ -19,6 +23,7 @@ impl CliError {
         match self {
             CliError::BadInput(_) => ExitCode::from(2),
             CliError::Failed(_) => ExitCode::from(1),
+            CliError::Diverged(_) => ExitCode::from(3),
         }
     }
 }

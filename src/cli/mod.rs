@@ -7,6 +7,8 @@ mod info;
 mod numbers;
 mod positions;
 mod positions_csv;
+mod sim_args;
+mod simulate;
 
 pub use error::CliError;
 
@@ -24,6 +26,8 @@ enum Command {
     Info(info::InfoArgs),
     /// Write the world position of every joint per frame (CSV `frame,time,joint,x,y,z` or JSON).
     Positions(positions::PositionsArgs),
+    /// Simulate a capture with a body model and controller; print and write its error metrics.
+    Simulate(simulate::SimulateArgs),
 }
 
 /// Runs the parsed command.
@@ -31,5 +35,6 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Info(a) => info::run(a),
         Command::Positions(a) => positions::run(a),
+        Command::Simulate(a) => simulate::run_simulate(a),
     }
 }

@@ -1,0 +1,147 @@
+//! The simulation flags shared by `simulate`, `tune`, `compare`, `view` and `render`, and
+//! their conversion to a [`SimConfig`]: defaults < scenario file < `--params` < flags.
+
+use super::CliError;
+use mocapsim::bvh::UpAxis;
+use mocapsim::sim::{BodyModel, ControllerKind, Scenario, SimConfig, TunedParams};
+use std::path::PathBuf;
+
+/// Body models on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModelArg {
+    /// One sphere per joint.
+    Independent,
+    /// One capsule per bone.
+    Skeleton,
+    /// Capsules linked by spherical joints.
+    Constrained,
+}
+
+impl From<ModelArg> for BodyModel {
+    fn from(m: ModelArg) -> Self {
+        match m {
+            ModelArg::Independent => BodyModel::Independent,
+            ModelArg::Skeleton => BodyModel::Skeleton,
+            ModelArg::Constrained => BodyModel::Constrained,
+        }
+    }
+}
+
+/// Controllers on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ControllerArg {
+    /// The paper's proportional velocity law (Eq. 2).
+    Paper,
+    /// Gravity-compensated PD tracking with feed-forward (the default).
+    Pd,
+}
+
+impl From<ControllerArg> for ControllerKind {
+    fn from(c: ControllerArg) -> Self {
+        match c {
+            ControllerArg::Paper => ControllerKind::Paper,
+            ControllerArg::Pd => ControllerKind::Pd,
+        }
+    }
+}
+
+/// Parses `A:B` or `A,B` into an inclusive frame range.
+fn frame_range(s: &str) -> Result<[usize; 2], String> {
+    let (a, b) = s.split_once([':', ',']).ok_or_else(|| format!("expected FIRST:LAST, found {s:?}"))?;
+    let n = |t: &str| t.trim().parse::<usize>().map_err(|_| format!("expected a frame number, found {t:?}"));
+    Ok([n(a)?, n(b)?])
+}
+
+/// Flags that shape a simulation run.
+#[derive(Debug, Clone, clap::Args)]
+pub struct SimArgs {
+    /// A scenario file (TOML) with the run's settings; flags override it.
+    #[arg(long, value_name = "S.toml")]
+    pub scenario: Option<PathBuf>,
+    /// Take kf, kvc and order (and the controller and model) from a tuner result.
+    #[arg(long, value_name = "tuned.json")]
+    pub params: Option<PathBuf>,
+    /// Body model [default: constrained].
+    #[arg(long, value_enum)]
+    pub model: Option<ModelArg>,
+    /// Control law [default: pd].
+    #[arg(long, value_enum)]
+    pub controller: Option<ControllerArg>,
+    /// Velocity gain Kf (1/s) [default: the controller's].
+    #[arg(long)]
+    pub kf: Option<f64>,
+    /// Symmetric velocity scale Kvc [default: 1].
+    #[arg(long)]
+    pub kvc: Option<f64>,
+    /// Central-difference points n (odd, 3–19) [default: the controller's].
+    #[arg(long)]
+    pub order: Option<usize>,
+    /// Position gain of the pd controller (1/s²) [default: kf²/4].
+    #[arg(long)]
+    pub kp: Option<f64>,
+    /// Metres per BVH unit; 1 simulates in BVH units with g in units/s² [default: guessed].
+    #[arg(long)]
+    pub unit_scale: Option<f64>,
+    /// Gravity's magnitude (m/s², or units/s² at --unit-scale 1) [default: 9.81].
+    #[arg(long)]
+    pub gravity: Option<f64>,
+    /// The capture's up axis (y, z, -y, …) [default: guessed].
+    #[arg(long)]
+    pub up: Option<UpAxis>,
+    /// No ground plane.
+    #[arg(long)]
+    pub no_ground: bool,
+    /// Ground friction coefficient [default: 1].
+    #[arg(long)]
+    pub friction: Option<f64>,
+    /// Floor height along up, BVH units [default: the capture's lowest joint].
+    #[arg(long)]
+    pub floor: Option<f64>,
+    /// Frames to simulate, FIRST:LAST inclusive, as `positions` numbers them.
+    #[arg(long, value_parser = frame_range, value_name = "FIRST:LAST")]
+    pub frames: Option<[usize; 2]>,
+    /// Physics substeps per frame [default: adaptive].
+    #[arg(long)]
+    pub substeps: Option<usize>,
+}
+
+impl SimArgs {
+    /// The configuration these flags describe.
+    pub fn config(&self) -> Result<SimConfig, CliError> {
+        let mut config = match &self.scenario {
+            Some(path) => Scenario::load(path).map_err(|e| CliError::BadInput(e.to_string()))?,
+            None => SimConfig::default(),
+        };
+        if let Some(path) = &self.params {
+            TunedParams::load(path).map_err(|e| CliError::BadInput(e.to_string()))?.apply(&mut config);
+        }
+        macro_rules! set {
+            ($($field:ident),*) => { $( if let Some(v) = self.$field { config.$field = Some(v.into()); } )* };
+        }
+        set!(kf, kvc, order, kp, unit_scale, up, floor, frames, substeps);
+        if let Some(m) = self.model {
+            config.model = m.into();
+        }
+        if let Some(c) = self.controller {
+            config.controller = c.into();
+        }
+        if let Some(g) = self.gravity {
+            config.gravity = g;
+        }
+        if let Some(f) = self.friction {
+            config.friction = f;
+        }
+        if self.no_ground {
+            config.ground = false;
+        }
+        Ok(config)
+    }
+
+    /// Where the configuration came from, for error messages.
+    pub fn source(&self) -> String {
+        match &self.scenario {
+            Some(p) => format!("{}: ", p.display()),
+            None => String::new(),
+        }
+    }
+}

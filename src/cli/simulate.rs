@@ -1,0 +1,192 @@
+//! `mocapsim simulate`: a capture in, a simulated copy out, with its error metrics.
+
+use super::capture_args::CaptureArgs;
+use super::numbers::exact;
+use super::positions_csv::{csv_field, write_positions_csv};
+use super::sim_args::SimArgs;
+use super::CliError;
+use mocapsim::bvh::CaptureOptions;
+use mocapsim::output::{write_bytes, write_file, Overwrite};
+use mocapsim::plot::{LinePlot, Series};
+use mocapsim::sim::{run, Metrics, PreparedCapture, Record, RunInfo, RunOutput, SimConfig};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Arguments of `mocapsim simulate`.
+#[derive(Debug, clap::Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub capture: CaptureArgs,
+    #[command(flatten)]
+    pub sim: SimArgs,
+    /// Write the metrics as JSON (keys documented in the README).
+    #[arg(long, value_name = "out.json")]
+    pub metrics: Option<PathBuf>,
+    /// Write the per-frame, per-joint error as CSV `frame,time,joint,sq_err,err_mm`.
+    #[arg(long, value_name = "errors.csv")]
+    pub trace: Option<PathBuf>,
+    /// Plot squared error against frame (the paper's Fig. 2) as PNG.
+    #[arg(long, value_name = "errors.png")]
+    pub plot: Option<PathBuf>,
+    /// Joints drawn in the plot besides the mean over joints [default: the root and the worst joint].
+    #[arg(long = "plot-joint", value_name = "JOINT")]
+    pub plot_joints: Vec<String>,
+    /// Write the simulated joint positions per frame, in the layout of `mocapsim positions`.
+    #[arg(long, value_name = "sim.csv")]
+    pub positions_out: Option<PathBuf>,
+    /// Replace existing output files.
+    #[arg(long)]
+    pub force: bool,
+    /// Print the metrics JSON instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The metrics JSON document: the metrics at the top level, then what the run was.
+#[derive(Serialize)]
+pub struct MetricsDoc<'a> {
+    #[serde(flatten)]
+    pub metrics: &'a Metrics,
+    pub file: String,
+    pub run: &'a RunInfo,
+}
+
+/// Loads, prepares and simulates a capture for a configuration; returns the output and the
+/// configuration actually used.
+pub fn simulate_capture(capture: &CaptureArgs, config: &SimConfig, record: Record, source: &str) -> Result<(RunOutput, PreparedCapture), CliError> {
+    let base = CaptureOptions { position_channels: config.position_channels, tpose: config.tpose, ..CaptureOptions::default() };
+    let loaded = capture.load_with(base)?;
+    let prepared = PreparedCapture::new(&loaded).with_source(capture.file.display().to_string());
+    let out = run(&prepared, config, record).map_err(|e| CliError::BadInput(format!("{source}{e}")))?;
+    Ok((out, prepared))
+}
+
+fn print_table(out: &RunOutput, file: &Path) {
+    let i = &out.info;
+    let m = &out.metrics;
+    println!("{}: {} model, {} controller (kf {}, kvc {}, n {}{})", file.display(), i.model, i.controller, exact(i.kf), exact(i.kvc), i.order, if i.controller == "pd" { format!(", kp {}", exact(i.kp)) } else { String::new() });
+    println!(
+        "  {} bodies, {} links ({} fixed); joints without a body of their own: {}",
+        i.bodies,
+        i.links,
+        i.fixed_links,
+        if i.merged_joints.is_empty() { "none".to_string() } else { i.merged_joints.join(", ") }
+    );
+    let ground = match (i.floor, i.ground_plane) {
+        (Some(f), Some(g)) => format!("floor at {} = {:.4} units (lowest joint), ground plane {:.4}", i.up, f, g),
+        _ => "no ground".to_string(),
+    };
+    println!("  {} m per unit, up {}, gravity {} , {ground}", exact(i.unit_scale), i.up, exact(i.gravity));
+    println!("  frames {}..={} ({} measured), substeps {} (mean {:.2})", i.frame_range[0], i.frame_range[1], m.frames, i.substeps, i.mean_substeps);
+    println!();
+    println!("{:<22} {:>14} {:>14} {:>10}", "joint", "mean e² (u²)", "var (u⁴)", "mean mm");
+    for j in &m.joints {
+        println!("{:<22} {:>14.6} {:>14.6} {:>10.2}", j.name, j.mean_sq_err, j.var, j.mpjpe_mm);
+    }
+    println!();
+    println!("mean squared error ē²ρ  {:.6} BVH units²   (σ²ρ {:.6})", m.mean_sq_err, m.var);
+    println!("mean position error     {:.3} mm", m.mpjpe_mm);
+    if let Some(w) = &m.worst {
+        println!("worst                   {} at frame {} ({:.6} units²)", w.joint, w.frame, w.sq_err);
+    }
+    println!(
+        "growth                  {:+.3e} units²/s (first third {:.6}, last third {:.6})",
+        m.growth.slope_per_s, m.growth.first_third, m.growth.last_third
+    );
+    if let Some(g) = m.max_joint_gap_mm {
+        println!("max joint gap           {g:.3} mm");
+    }
+    match m.diverged_at_frame {
+        Some(f) => println!("DIVERGED at frame {f}: the bodies flew apart; metrics cover the frames before it"),
+        None => println!("diverged                no"),
+    }
+    println!("wall time               {:.3} s", m.wall_seconds);
+}
+
+fn write_trace(path: &Path, out: &RunOutput, prepared: &PreparedCapture, overwrite: Overwrite, inputs: &[&Path]) -> Result<(), CliError> {
+    let mm = out.info.metres_per_unit * 1000.0;
+    let names: Vec<_> = prepared.names.iter().map(|n| csv_field(n).into_owned()).collect();
+    write_file(path, overwrite, inputs, |w| {
+        writeln!(w, "frame,time,joint,sq_err,err_mm")?;
+        for (k, row) in out.trace.iter().enumerate() {
+            let frame = out.frames[k + 1];
+            let t = exact(frame as f64 * prepared.frame_time);
+            for (name, &e2) in names.iter().zip(row) {
+                writeln!(w, "{frame},{t},{name},{},{}", exact(f64::from(e2)), exact(f64::from(e2).sqrt() * mm))?;
+            }
+        }
+        Ok(())
+    })?;
+    Ok(())
+}
+
+/// The error plot: the mean over joints and a few joints against frame.
+fn error_plot(out: &RunOutput, prepared: &PreparedCapture, joints: &[String], file: &Path) -> Result<LinePlot, CliError> {
+    let frames = &out.frames[1..];
+    let mean: Vec<(f64, f64)> = frames.iter().zip(&out.trace).map(|(&f, row)| (f as f64, row.iter().map(|&e| f64::from(e)).sum::<f64>() / row.len().max(1) as f64)).collect();
+    let mut picks: Vec<usize> = Vec::new();
+    for name in joints {
+        let j = prepared.find(name).ok_or_else(|| CliError::BadInput(format!("--plot-joint: unknown joint `{name}`; valid joint names: {}", prepared.names.join(", "))))?;
+        picks.push(j);
+    }
+    if joints.is_empty() {
+        picks.push(0);
+        if let Some(w) = out.metrics.worst.as_ref().and_then(|w| prepared.find(&w.joint)) {
+            if w != 0 {
+                picks.push(w);
+            }
+        }
+    }
+    let mut series = vec![Series::new("mean over joints", mean)];
+    for j in picks {
+        series.push(Series::new(prepared.names[j].clone(), frames.iter().zip(&out.trace).map(|(&f, row)| (f as f64, f64::from(row[j]))).collect()));
+    }
+    let name = file.file_name().map_or_else(|| file.display().to_string(), |n| n.to_string_lossy().into_owned());
+    Ok(LinePlot {
+        title: format!("Squared error against frame: {name} ({}, {})", out.info.model, out.info.controller),
+        x_label: "frame".into(),
+        y_label: "squared error (BVH units²)".into(),
+        series,
+        log_y: false,
+    })
+}
+
+/// Runs `mocapsim simulate`.
+pub fn run_simulate(args: SimulateArgs) -> Result<(), CliError> {
+    let started = Instant::now();
+    let config = args.sim.config()?;
+    let record = Record { trace: args.trace.is_some() || args.plot.is_some(), poses: args.positions_out.is_some(), momenta: false };
+    let overwrite = if args.force { Overwrite::Allow } else { Overwrite::Refuse };
+    let file = args.capture.file.clone();
+    let inputs: Vec<&Path> = [Some(file.as_path()), args.sim.scenario.as_deref(), args.sim.params.as_deref()].into_iter().flatten().collect();
+    let (mut out, prepared) = simulate_capture(&args.capture, &config, record, &args.sim.source())?;
+    out.metrics.wall_seconds = started.elapsed().as_secs_f64();
+    if let Some(path) = &args.trace {
+        write_trace(path, &out, &prepared, overwrite, &inputs)?;
+    }
+    if let Some(path) = &args.plot {
+        let plot = error_plot(&out, &prepared, &args.plot_joints, &file)?;
+        let png = plot.to_png(1200, 600).map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
+        write_bytes(path, overwrite, &inputs, &png)?;
+    }
+    if let Some(path) = &args.positions_out {
+        let rows: Vec<Vec<[f64; 3]>> = out.positions.iter().map(|f| f.iter().map(|p| p.to_array()).collect()).collect();
+        let frames = out.frames.iter().zip(&rows).map(|(&f, p)| (f, f as f64 * prepared.frame_time, p.as_slice()));
+        write_file(path, overwrite, &inputs, |w| write_positions_csv(w, &prepared.names, frames))?;
+    }
+    let doc = MetricsDoc { metrics: &out.metrics, file: file.display().to_string(), run: &out.info };
+    if let Some(path) = &args.metrics {
+        let text = serde_json::to_string_pretty(&doc).map_err(|e| CliError::Failed(e.to_string()))?;
+        write_bytes(path, overwrite, &inputs, format!("{text}\n").as_bytes())?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&doc).map_err(|e| CliError::Failed(e.to_string()))?);
+    } else {
+        print_table(&out, &file);
+    }
+    match out.metrics.diverged_at_frame {
+        Some(f) => Err(CliError::Diverged(format!("the simulation diverged at frame {f}"))),
+        None => Ok(()),
+    }
+}
