@@ -178,7 +178,8 @@ mod tests {
         // Rapier: q' = normalize((w·h/2, 1)·q).
         let half = w * (h * 0.5);
         let q = (Quat::from_xyzw(half.x, half.y, half.z, 1.0) * from).normalize();
-        assert!(q.angle_between(to) < 1e-5, "{}", q.angle_between(to));
+        let v = Vec3::new(0.3, -1.2, 0.8);
+        assert!((q * v).distance(to * v) < 1e-5, "{}", (q * v).distance(to * v));
     }
 
     #[test]

@@ -24,6 +24,7 @@ pub mod body_plan;
 mod central_difference;
 pub mod config;
 pub mod controller;
+pub mod export;
 mod metrics;
 mod params;
 mod prepared;

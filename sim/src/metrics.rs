@@ -41,6 +41,11 @@ pub struct Growth {
     pub first_third: f64,
     /// Mean squared error over the last third of the frames (BVH units²).
     pub last_third: f64,
+    /// Median of the per-frame mean squared error over the first third (robust to a capture's
+    /// glitches; BVH units²).
+    pub first_third_median: f64,
+    /// The same over the last third.
+    pub last_third_median: f64,
 }
 
 /// The metrics of a run. Serialized as the `--metrics` JSON (documented in the README).
@@ -156,6 +161,8 @@ impl ErrorTracker {
                 slope_per_s: slope(&self.per_frame, dt),
                 first_third: mean(self.per_frame[..third].iter().copied()),
                 last_third: mean(self.per_frame[self.per_frame.len() - third..].iter().copied()),
+                first_third_median: median(&self.per_frame[..third]),
+                last_third_median: median(&self.per_frame[self.per_frame.len() - third..]),
             },
             joints,
         }
@@ -165,6 +172,12 @@ impl ErrorTracker {
 fn mean(values: impl Iterator<Item = f64>) -> f64 {
     let (s, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v, n + 1));
     if n == 0 { 0.0 } else { s / n as f64 }
+}
+
+fn median(values: &[f64]) -> f64 {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(0.0)
 }
 
 /// Least-squares slope of `y` against time `i·dt`.

@@ -10,8 +10,13 @@ use crate::world::{InitialBody, PhysicsWorld};
 use glam::{DQuat, DVec3, Quat, Vec3};
 
 /// A body is taken to have flown apart when its reference point is this many figure heights
-/// from where the capture puts it.
+/// from where the capture puts it…
 pub const DIVERGENCE_HEIGHTS: f64 = 5.0;
+
+/// …or when it moves faster than this many figure heights per second (68 m/s for a 1.7 m
+/// figure; no body part comes near it, and Rapier's own velocity clamp would otherwise hide
+/// an exploding oscillation inside the distance bound).
+pub const DIVERGENCE_SPEED_HEIGHTS: f64 = 40.0;
 
 /// What the capture (or a live source) says about one frame, for every joint, in the file's
 /// units and axes.
@@ -237,7 +242,11 @@ impl Simulation {
     fn measure(&mut self, positions: &[DVec3]) -> Result<StepReport, Diverged> {
         let space = self.setup.space;
         let limit = (DIVERGENCE_HEIGHTS * self.setup.figure_height / space.scale).powi(2);
-        let mut ok = true;
+        let speed_limit = (DIVERGENCE_SPEED_HEIGHTS * self.setup.figure_height) as f32;
+        let mut ok = (0..self.world.body_count()).all(|i| {
+            let s = self.world.state(i);
+            s.velocity.is_finite() && s.velocity.length() < speed_limit && s.angular_velocity.is_finite()
+        });
         for (j, r) in self.plan.reference.iter().enumerate() {
             let p = space.to_file(self.world.pose(r.body) * r.local);
             let e2 = p.distance_squared(positions[j]);

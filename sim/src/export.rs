@@ -1,0 +1,255 @@
+//! Writing a simulated motion back to BVH: the original hierarchy, offsets, channel order and
+//! frame time, with new channel values whose forward kinematics reproduce the simulated joint
+//! positions.
+//!
+//! Per frame, every joint's world rotation starts from a prior: the orientation of the
+//! capsules that start at it (skeleton models), or the capture's own rotation when no body
+//! starts there (the independent model, leaves, joints whose children sit on them). The prior
+//! is then turned so that its bone points at the simulated child joint — measured from the
+//! parent's re-computed position, so errors do not add up along chains — by the shortest
+//! swing for one bone (keeping the prior's twist) and by a least-squares fit (Kabsch) for
+//! several. Roots and joints with position channels get the translation that puts them where
+//! the simulation has them. Rotations go back into each joint's own channel order, unwrapped
+//! by whole turns towards the capture's own values so curves stay continuous in an editor.
+//!
+//! When the run starts right after a dropped T-pose frame, that frame is kept as frame 0, so
+//! the exported file numbers its frames like the original.
+
+use crate::prepared::PreparedCapture;
+use crate::run::RunOutput;
+use glam::{DMat3, DQuat, DVec3, EulerRot};
+use mocapsim_bvh::{Axis, Bvh, Capture, Channel, Motion, PositionChannels};
+use rapier3d::na;
+
+/// Why a simulated run cannot be exported.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ExportError {
+    /// The run did not record body poses.
+    #[error("the run recorded no body poses (simulate with poses recorded to export)")]
+    NoPoses,
+    /// The run and the capture do not belong together.
+    #[error("the run does not match the capture: {0}")]
+    Mismatch(String),
+}
+
+/// Rotations closer than this to each other count as one direction (radians, squared norm).
+const PARALLEL: f64 = 1e-10;
+
+/// The shortest rotation taking direction `from` to direction `to`.
+fn swing(from: DVec3, to: DVec3) -> DQuat {
+    let (a, b) = (from.normalize_or_zero(), to.normalize_or_zero());
+    if a == DVec3::ZERO || b == DVec3::ZERO {
+        return DQuat::IDENTITY;
+    }
+    DQuat::from_rotation_arc(a, b)
+}
+
+/// The rotation `R` minimising `Σ w·|R·rest − target|²` (Kabsch), or `None` when the rest
+/// vectors are all parallel (then the fit leaves a twist free).
+fn kabsch(pairs: &[(DVec3, DVec3)]) -> Option<DQuat> {
+    let mut h = na::Matrix3::<f64>::zeros();
+    for (rest, target) in pairs {
+        let (r, t) = (na::Vector3::new(rest.x, rest.y, rest.z), na::Vector3::new(target.x, target.y, target.z));
+        h += t * r.transpose();
+    }
+    let first = pairs.first()?.0.normalize_or_zero();
+    if pairs.iter().all(|(r, _)| r.normalize_or_zero().cross(first).length_squared() < PARALLEL) {
+        return None;
+    }
+    let svd = h.svd(true, true);
+    let (u, v_t) = (svd.u?, svd.v_t?);
+    let mut d = na::Matrix3::identity();
+    if (u * v_t).determinant() < 0.0 {
+        d[(2, 2)] = -1.0;
+    }
+    let r = u * d * v_t;
+    let m = DMat3::from_cols_array(&[r[(0, 0)], r[(1, 0)], r[(2, 0)], r[(0, 1)], r[(1, 1)], r[(2, 1)], r[(0, 2)], r[(1, 2)], r[(2, 2)]]);
+    Some(DQuat::from_mat3(&m).normalize())
+}
+
+/// The sign-aligned mean of unit quaternions.
+fn mean_rotation(qs: &[DQuat]) -> Option<DQuat> {
+    let first = *qs.first()?;
+    let sum = qs.iter().fold(glam::DVec4::ZERO, |acc, q| {
+        let v = glam::DVec4::from(*q);
+        acc + if v.dot(glam::DVec4::from(first)) < 0.0 { -v } else { v }
+    });
+    Some(DQuat::from_vec4(sum).normalize())
+}
+
+/// `EulerRot` for three distinct rotation axes in BVH order (intrinsic, as BVH composes them).
+fn euler_order(axes: [Axis; 3]) -> Option<EulerRot> {
+    use Axis::*;
+    Some(match axes {
+        [X, Y, Z] => EulerRot::XYZ,
+        [X, Z, Y] => EulerRot::XZY,
+        [Y, X, Z] => EulerRot::YXZ,
+        [Y, Z, X] => EulerRot::YZX,
+        [Z, X, Y] => EulerRot::ZXY,
+        [Z, Y, X] => EulerRot::ZYX,
+        _ => return None,
+    })
+}
+
+/// `angle` plus whole turns, as close as possible to `near` (degrees).
+fn unwrap_towards(angle: f64, near: f64) -> f64 {
+    angle + ((near - angle) / 360.0).round() * 360.0
+}
+
+/// The angles (degrees) of a joint's rotation channels that give `local`, unwrapped towards
+/// `previous` (the capture's values for the frame). Joints with fewer than three rotation
+/// channels get the angles of the closest rotation they can express.
+fn rotation_angles(axes: &[Axis], local: DQuat, previous: &[f64]) -> Vec<f64> {
+    let angles: Vec<f64> = match axes.len() {
+        0 => Vec::new(),
+        3 => match euler_order([axes[0], axes[1], axes[2]]) {
+            Some(order) => {
+                let (a, b, c) = local.to_euler(order);
+                vec![a, b, c]
+            }
+            None => vec![0.0; 3],
+        },
+        1 => {
+            // The twist of `local` about the one axis.
+            let mut v = DVec3::ZERO;
+            v[axes[0].index()] = 1.0;
+            let proj = DVec3::new(local.x, local.y, local.z).dot(v);
+            vec![2.0 * proj.atan2(local.w)]
+        }
+        _ => {
+            // Two axes: decompose with the missing axis last and drop it.
+            let missing = [Axis::X, Axis::Y, Axis::Z].into_iter().find(|a| !axes.contains(a)).unwrap_or(Axis::X);
+            match euler_order([axes[0], axes[1], missing]) {
+                Some(order) => {
+                    let (a, b, _) = local.to_euler(order);
+                    vec![a, b]
+                }
+                None => vec![0.0; 2],
+            }
+        }
+    };
+    angles.iter().zip(previous).map(|(a, p)| unwrap_towards(a.to_degrees(), *p)).collect()
+}
+
+/// A BVH of the simulated motion for `capture` (the run `output` on `prepared`, recorded with
+/// poses).
+pub fn simulated_bvh(capture: &Capture, prepared: &PreparedCapture, output: &RunOutput) -> Result<Bvh, ExportError> {
+    if output.positions.is_empty() || output.poses.is_empty() {
+        return Err(ExportError::NoPoses);
+    }
+    let bvh = &capture.bvh;
+    let sk = &bvh.skeleton;
+    let entries: Vec<usize> = sk.joint_indices().collect();
+    if entries.len() != prepared.joint_count() || output.positions[0].len() != entries.len() {
+        return Err(ExportError::Mismatch(format!("{} joints in the capture, {} in the run", entries.len(), output.positions[0].len())));
+    }
+    let kin = capture.kinematics();
+    let joint_of_entry = |e: usize| entries.iter().position(|&x| x == e);
+    // Bodies that start at each joint (their orientations are its rotation's prior), and the
+    // child joints whose bones its rotation must aim (not zero-length, not floating).
+    let mut based: Vec<Vec<usize>> = vec![Vec::new(); entries.len()];
+    for (b, pose) in output.poses[0].iter().enumerate() {
+        if let Some(base) = pose.base {
+            based[base].push(b);
+        }
+    }
+    let mut aimed: Vec<Vec<usize>> = vec![Vec::new(); entries.len()];
+    for c in 0..entries.len() {
+        if let Some(p) = prepared.parent[c].filter(|_| !prepared.floating[c] && prepared.bone_offset[c].length_squared() > 0.0) {
+            aimed[p].push(c);
+        }
+    }
+    let mut values: Vec<f64> = Vec::with_capacity((output.frames.len() + 1) * sk.channel_count());
+    let prepend_tpose = capture.tpose_dropped() && output.frames.first() == Some(&capture.first_frame);
+    if prepend_tpose {
+        values.extend_from_slice(bvh.motion.frame(0));
+    }
+    let mut world_rot = vec![DQuat::IDENTITY; sk.len()];
+    let mut world_pos = vec![DVec3::ZERO; sk.len()];
+    for (k, &frame) in output.frames.iter().enumerate() {
+        let original = bvh.motion.frame(frame);
+        let sim_pos = &output.positions[k];
+        let poses = &output.poses[k];
+        let mut row = original.to_vec();
+        for (e, joint) in sk.joints().iter().enumerate() {
+            let (parent_pos, parent_rot) = match joint.parent {
+                Some(p) => (world_pos[p], world_rot[p]),
+                None => (DVec3::ZERO, DQuat::IDENTITY),
+            };
+            let Some(j) = joint_of_entry(e) else {
+                // End Sites: fixed offsets on their joint.
+                world_pos[e] = parent_pos + parent_rot * joint.offset;
+                world_rot[e] = parent_rot;
+                continue;
+            };
+            let (t_orig, r_orig) = kin.local_transform(e, original);
+            let has_position = joint.channels.iter().any(|c| c.is_position());
+            // Translation: the simulated position when the joint can move, else the FK one.
+            let translation = if has_position { parent_rot.inverse() * (sim_pos[j] - parent_pos) } else { t_orig };
+            let position = parent_pos + parent_rot * translation;
+            let prior_bodies: Vec<DQuat> = based[j].iter().map(|&b| poses[b].rotation).collect();
+            let prior = mean_rotation(&prior_bodies).unwrap_or(parent_rot * r_orig);
+            let bones: Vec<(DVec3, DVec3)> = aimed[j].iter().map(|&c| (prepared.bone_offset[c], sim_pos[c] - position)).collect();
+            let rotation = match bones.as_slice() {
+                [] => prior,
+                [(rest, target)] => swing(prior * *rest, *target) * prior,
+                many => kabsch(many).unwrap_or_else(|| swing(prior * many[0].0, many[0].1) * prior),
+            };
+            world_pos[e] = position;
+            world_rot[e] = rotation;
+            let local = (parent_rot.inverse() * rotation).normalize();
+            let cols = joint.channel_columns();
+            let rot_axes: Vec<Axis> = joint.channels.iter().filter(|c| c.is_rotation()).map(|c| c.axis()).collect();
+            let rot_prev: Vec<f64> = joint.channels.iter().zip(&original[cols.clone()]).filter(|(c, _)| c.is_rotation()).map(|(_, v)| *v).collect();
+            let mut angles = rotation_angles(&rot_axes, local, &rot_prev).into_iter();
+            let rule = kin.position_rule(e).unwrap_or(PositionChannels::Replace);
+            for (c, col) in joint.channels.iter().zip(cols) {
+                row[col] = match c {
+                    Channel::Rotation(_) => angles.next().unwrap_or(row[col]),
+                    Channel::Position(axis) => {
+                        let v = translation[axis.index()];
+                        if rule == PositionChannels::Add { v - joint.offset[axis.index()] } else { v }
+                    }
+                };
+            }
+        }
+        values.extend_from_slice(&row);
+    }
+    let motion = Motion::new(bvh.motion.frame_time(), sk.channel_count(), values)
+        .ok_or_else(|| ExportError::Mismatch("channel count".into()))?;
+    Ok(Bvh { skeleton: sk.clone(), motion })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn glam_euler_orders_compose_like_bvh_channels() {
+        let (a, b, c) = (0.3, -0.7, 1.1);
+        let bvh_style = DQuat::from_rotation_z(a) * DQuat::from_rotation_y(b) * DQuat::from_rotation_x(c);
+        let v = DVec3::new(0.3, -1.2, 0.8);
+        assert!((DQuat::from_euler(EulerRot::ZYX, a, b, c) * v).distance(bvh_style * v) < 1e-12);
+        let back = bvh_style.to_euler(EulerRot::ZYX);
+        assert!((back.0 - a).abs() < 1e-9 && (back.1 - b).abs() < 1e-9 && (back.2 - c).abs() < 1e-9);
+    }
+
+    #[test]
+    fn kabsch_recovers_a_rotation() {
+        let r = DQuat::from_euler(EulerRot::XYZ, 0.4, -0.2, 0.9);
+        let rest = [DVec3::X, DVec3::new(0.0, 2.0, 0.5), DVec3::new(-1.0, 0.3, 0.2)];
+        let pairs: Vec<_> = rest.iter().map(|&v| (v, r * v)).collect();
+        let v = DVec3::new(0.3, -1.2, 0.8);
+        assert!((kabsch(&pairs).unwrap() * v).distance(r * v) < 1e-9);
+        assert!(kabsch(&[(DVec3::X, DVec3::Y), (DVec3::X * 2.0, DVec3::Y * 2.0)]).is_none());
+    }
+
+    #[test]
+    fn angles_unwrap_towards_the_capture() {
+        assert_eq!(unwrap_towards(-170.0, 185.0), 190.0);
+        assert_eq!(unwrap_towards(10.0, -5.0), 10.0);
+        let q = DQuat::from_rotation_z(0.5);
+        let one = rotation_angles(&[Axis::Z], q, &[0.0]);
+        assert!((one[0] - 0.5f64.to_degrees()).abs() < 1e-9);
+    }
+}
