@@ -4,6 +4,7 @@
 //! This facade re-exports the workspace's crates:
 //! - [`bvh`]: parsing, forward kinematics and writing of BVH captures;
 //! - [`sim`]: the Rapier-based controlled skeleton, controllers and error metrics;
+//! - [`tune`]: the Monte Carlo (Algorithm 1) and Nelder–Mead tuners;
 //! - [`plot`]: PNG line plots;
 //! - [`output`]: output files written atomically.
 //!
@@ -17,3 +18,4 @@ pub use mocapsim_bvh as bvh;
 pub use mocapsim_output as output;
 pub use mocapsim_plot as plot;
 pub use mocapsim_sim as sim;
+pub use mocapsim_tune as tune;

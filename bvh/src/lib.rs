@@ -32,7 +32,7 @@ pub use error::{BvhError, ParseError};
 pub use fk::{channel_rotation, Kinematics, Pose, PositionChannels};
 pub use lexer::{Lexer, Token};
 pub use motion::Motion;
-pub use parse::{parse, FrameCount, ParseOptions, MAX_CHANNELS_PER_JOINT};
+pub use parse::{parse, FrameCount, ParseOptions, MAX_CHANNELS_PER_JOINT, MAX_DEPTH};
 pub use skeleton::{Joint, JointKind, Skeleton};
 pub use write::write_bvh;
 

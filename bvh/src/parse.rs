@@ -34,6 +34,10 @@ pub struct ParseOptions {
 /// The most channels one joint may declare (three positions and three rotations).
 pub const MAX_CHANNELS_PER_JOINT: usize = 6;
 
+/// The deepest nesting of joints accepted. Real skeletons are under 64 levels deep (a 170-joint
+/// DAZ rig is 20); the limit keeps a hostile file from exhausting the stack.
+pub const MAX_DEPTH: usize = 256;
+
 /// Parses BVH text. `source_name` is used in error messages (usually the file path).
 ///
 /// ```
@@ -108,12 +112,12 @@ impl<'a> Parser<'a, '_> {
         self.expect_keyword("HIERARCHY")?;
         let first = self.next();
         match first {
-            Some(t) if t.is("ROOT") => self.joint(JointKind::Root, None)?,
+            Some(t) if t.is("ROOT") => self.joint(JointKind::Root, None, 0)?,
             other => return Err(self.error(other.as_ref(), "ROOT")),
         }
         loop {
             match self.next() {
-                Some(t) if t.is("ROOT") => self.joint(JointKind::Root, None)?,
+                Some(t) if t.is("ROOT") => self.joint(JointKind::Root, None, 0)?,
                 Some(t) if t.is("MOTION") => break,
                 other => return Err(self.error(other.as_ref(), "ROOT or MOTION")),
             }
@@ -176,8 +180,12 @@ impl<'a> Parser<'a, '_> {
         Ok(channels)
     }
 
-    /// Parses a ROOT or JOINT block; the keyword is already consumed.
-    fn joint(&mut self, kind: JointKind, parent: Option<usize>) -> Result<(), ParseError> {
+    /// Parses a ROOT or JOINT block at nesting `depth`; the keyword is already consumed.
+    fn joint(&mut self, kind: JointKind, parent: Option<usize>, depth: usize) -> Result<(), ParseError> {
+        if depth >= MAX_DEPTH {
+            let t = self.lx.peek_token();
+            return Err(self.error(t.as_ref(), format!("at most {MAX_DEPTH} levels of nested joints")));
+        }
         let name_line = self.lx.line();
         let name_column = self.lx.column();
         let name = self.name_on_line();
@@ -221,7 +229,7 @@ impl<'a> Parser<'a, '_> {
                         have_channels = true;
                     }
                     have_children = true;
-                    self.joint(JointKind::Joint, Some(index))?;
+                    self.joint(JointKind::Joint, Some(index), depth + 1)?;
                 }
                 Some(t) if t.is("End") => {
                     match self.next() {
@@ -458,6 +466,16 @@ mod tests {
         let s = MINIMAL.replace("Frames: 2", "Frames: 1000000000000");
         // Fails cleanly on the missing frames instead of trying to reserve 10^12 rows.
         assert!(err(&s).contains("expected 1000000000000 frames"));
+    }
+
+    #[test]
+    fn deep_nesting_is_an_error_not_a_stack_overflow() {
+        // Found by `cargo fuzz` (fuzz/README.md): 4000 nested JOINTs overflowed the stack.
+        let text = format!("HIERARCHY\nROOT a{{{}", "JOINT a{".repeat(4000));
+        assert!(parse_str(&text).unwrap_err().to_string().contains("at most 256 levels of nested joints"));
+        let ok = format!("HIERARCHY\nROOT a{{OFFSET 0 0 0 CHANNELS 1 Xrotation {}{}}}\nMOTION\nFrames: 1\nFrame Time: 1\n{}\n",
+            "JOINT a{OFFSET 0 1 0 CHANNELS 1 Xrotation ".repeat(200), "}".repeat(200), "0 ".repeat(201));
+        assert_eq!(parse_str(&ok).unwrap().skeleton.len(), 201);
     }
 
     #[test]

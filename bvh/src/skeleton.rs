@@ -45,6 +45,20 @@ impl Joint {
     }
 }
 
+/// True when entry `i` sits more than [`crate::parse::MAX_DEPTH`] levels below its root.
+fn depths_exceed(joints: &[Joint], i: usize) -> bool {
+    let mut depth = 0;
+    let mut at = i;
+    while let Some(p) = joints[at].parent {
+        depth += 1;
+        if depth > crate::parse::MAX_DEPTH {
+            return true;
+        }
+        at = p;
+    }
+    false
+}
+
 /// The whole hierarchy, in depth-first file order (a parent always precedes its children).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Skeleton {
@@ -75,6 +89,9 @@ impl Skeleton {
             }
             if j.is_end_site() && !j.channels.is_empty() {
                 return Err(format!("End Site entry {i} has channels"));
+            }
+            if depths_exceed(&joints, i) {
+                return Err(format!("entry {i} ({}) is nested deeper than {} levels", j.name, crate::parse::MAX_DEPTH));
             }
             column += j.channels.len();
         }

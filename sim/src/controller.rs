@@ -19,6 +19,9 @@
 //! `ω_ref = ω_c − (h/2k)·α_ff`,
 //! `τ = I·(α_ff + Kp·log(q*(f)·q⁻¹) + Kf·(ω_ref − ω))`.
 //!
+//! Under this law a velocity scale `Kvc·Kv ≠ 1` scales how fast a body's bone turns relative
+//! to its parent instead of its target velocity (see [`crate::ScaledMotion`]).
+//!
 //! Rapier moves a body by `h·v + (k+1)/2k·a·h²` over a frame of `k` substeps under a constant
 //! force, so with `Kv = Kvc = 1` these feed-forward terms carry a free body that starts on its
 //! target along it (exactly for k = 1 and n = 3); the PD terms only correct what the links, the

@@ -4,6 +4,7 @@ use crate::body_plan::{BodyPlan, BodyShape};
 use crate::config::SimConfig;
 use crate::controller::{step_angular_velocity, BodyState, BodyTarget, Controller, StepTargets, MAX_STEP_ROTATION};
 use crate::metrics::{ErrorTracker, Metrics};
+use crate::scaled_motion::ScaledMotion;
 use crate::prepared::PreparedCapture;
 use crate::setup::{ConfigError, RunSetup};
 use crate::world::{InitialBody, PhysicsWorld};
@@ -106,6 +107,9 @@ pub struct Simulation {
     sq_errors: Vec<f64>,
     diverged: Option<usize>,
     substeps_used: u64,
+    /// Under `pd` with velocity scales: the capture's pose with scaled joint turning, which the
+    /// targets then follow (see [`ScaledMotion`]); the parent of each joint.
+    scaled: Option<(ScaledMotion, Vec<Option<usize>>)>,
 }
 
 impl Simulation {
@@ -139,7 +143,14 @@ impl Simulation {
                 _ => (Vec3::ZERO, Quat::IDENTITY),
             })
             .collect();
-        let targeting = Targeting { setup: &setup, plan: &plan, aim: &aim, dt };
+        let scaled = scales_turning(&setup).then(|| {
+            let mut motion = ScaledMotion::new(rig.parent.clone());
+            if let Some(r) = start.rotations {
+                motion.advance(start.positions, r, &vec![1.0; rig.joint_count()]);
+            }
+            (motion, rig.parent.clone())
+        });
+        let targeting = Targeting { setup: &setup, plan: &plan, aim: &aim, dt, scale_velocities: scaled.is_none() };
         let n = plan.bodies.len();
         let mut current = vec![BodyTarget::default(); n];
         targeting.fill(&start, None, frame, &mut current);
@@ -178,6 +189,7 @@ impl Simulation {
             sq_errors: vec![0.0; rig.joint_count()],
             diverged: None,
             substeps_used: 0,
+            scaled,
             setup,
             plan,
         })
@@ -189,6 +201,16 @@ impl Simulation {
         self.step_towards(next, next.positions)
     }
 
+    /// The turning scale of every joint at file frame `frame`: `Kvc` times the `Kv` of every
+    /// scaled body whose bone starts at the joint (a scaled root's own translation).
+    fn turning_scales(&self, parent: &[Option<usize>], frame: usize) -> Vec<f64> {
+        let mut s = vec![self.setup.params.kvc; parent.len()];
+        for scale in self.setup.scales.iter().filter(|sc| sc.frames.contains(&frame)) {
+            s[parent[scale.joint].unwrap_or(scale.joint)] *= scale.kv;
+        }
+        s
+    }
+
     /// Advances one frame towards the targets `next` and measures the error against `truth`
     /// (the capture's joint positions at that frame, when the targets were cleaned of a glitch).
     pub fn step_towards(&mut self, next: JointFrame<'_>, truth: &[DVec3]) -> Result<StepReport, Diverged> {
@@ -196,7 +218,21 @@ impl Simulation {
             return Err(Diverged { frame });
         }
         let frame = self.frame + 1;
-        let targeting = Targeting { setup: &self.setup, plan: &self.plan, aim: &self.aim, dt: self.dt };
+        if let (Some(rotations), Some((_, parent))) = (next.rotations, &self.scaled) {
+            let scales = self.turning_scales(parent, frame);
+            let (mut motion, parent) = self.scaled.take().expect("checked above");
+            motion.advance(next.positions, rotations, &scales);
+            let scaled = JointFrame { positions: &motion.positions, rotations: Some(&motion.rotations), velocities: None };
+            let report = self.advance(scaled, truth, frame);
+            self.scaled = Some((motion, parent));
+            return report;
+        }
+        self.advance(next, truth, frame)
+    }
+
+    /// One step towards `next`'s targets, measured against `truth`.
+    fn advance(&mut self, next: JointFrame<'_>, truth: &[DVec3], frame: usize) -> Result<StepReport, Diverged> {
+        let targeting = Targeting { setup: &self.setup, plan: &self.plan, aim: &self.aim, dt: self.dt, scale_velocities: self.scaled.is_none() };
         targeting.fill(&next, Some(&self.current), frame, &mut self.next);
         if next.velocities.is_none() {
             // A live source gives no velocities: now that frame f+1 is known, give frame f the
@@ -349,6 +385,9 @@ struct Targeting<'a> {
     plan: &'a BodyPlan,
     aim: &'a [(Vec3, Quat)],
     dt: f64,
+    /// Scale target velocities by `Kvc·Kv` (the paper's Eq. 3); off when the pose itself is
+    /// scaled.
+    scale_velocities: bool,
 }
 
 impl Targeting<'_> {
@@ -365,7 +404,7 @@ impl Targeting<'_> {
                 Some(v) => space.vector_to_sim(v[base] * (1.0 - w) + v[b.joint] * w),
                 None => previous.map_or(Vec3::ZERO, |p| (com - p[i].com) / self.dt as f32),
             };
-            let scale = (kvc * self.setup.kv(b.joint, frame)) as f32;
+            let scale = if self.scale_velocities { (kvc * self.setup.kv(b.joint, frame)) as f32 } else { 1.0 };
             let rotation = match (f.rotations, b.base) {
                 (Some(r), Some(a)) => r[a].as_quat(),
                 (Some(r), None) => r[b.joint].as_quat(),
@@ -383,6 +422,11 @@ impl Targeting<'_> {
             out[i] = BodyTarget { com, velocity: raw_velocity, scale, rotation };
         }
     }
+}
+
+/// True when the `pd` law runs with velocity scales, which it applies to the pose.
+fn scales_turning(setup: &RunSetup) -> bool {
+    setup.params.controller == crate::config::ControllerKind::Pd && (setup.params.kvc != 1.0 || setup.scales.iter().any(|s| s.kv != 1.0))
 }
 
 /// A capsule's target orientation at the next frame, without a twist flip: when the capture

@@ -15,6 +15,9 @@ pub enum CliError {
     /// The simulation diverged (its results were still written); exits with 3.
     #[error("{0}")]
     Diverged(String),
+    /// Stopped by Ctrl-C after writing what it had; exits with 130.
+    #[error("{0}")]
+    Interrupted(String),
 }
 
 impl CliError {
@@ -24,6 +27,7 @@ impl CliError {
             CliError::BadInput(_) => ExitCode::from(2),
             CliError::Failed(_) => ExitCode::from(1),
             CliError::Diverged(_) => ExitCode::from(3),
+            CliError::Interrupted(_) => ExitCode::from(130),
         }
     }
 }

@@ -2,6 +2,7 @@
 //! library's validated configuration types before any work starts.
 
 mod capture_args;
+mod compare;
 mod error;
 mod info;
 mod numbers;
@@ -9,6 +10,7 @@ mod positions;
 mod positions_csv;
 mod sim_args;
 mod simulate;
+mod tune;
 
 pub use error::CliError;
 
@@ -28,6 +30,10 @@ enum Command {
     Positions(positions::PositionsArgs),
     /// Simulate a capture with a body model and controller; print and write its error metrics.
     Simulate(simulate::SimulateArgs),
+    /// Tune (Kf, Kvc, n) by the paper's Monte Carlo search (Algorithm 1) or Nelder–Mead.
+    Tune(tune::TuneArgs),
+    /// Compare the per-body forces and torques of two scenarios on one capture (paper, Table 3).
+    Compare(compare::CompareArgs),
 }
 
 /// Runs the parsed command.
@@ -36,5 +42,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Info(a) => info::run(a),
         Command::Positions(a) => positions::run(a),
         Command::Simulate(a) => simulate::run_simulate(a),
+        Command::Tune(a) => tune::run_tune(a),
+        Command::Compare(a) => compare::run_compare(a),
     }
 }

@@ -5,7 +5,8 @@ use super::numbers::exact;
 use super::positions_csv::{csv_field, write_positions_csv};
 use super::sim_args::SimArgs;
 use super::CliError;
-use mocapsim::bvh::CaptureOptions;
+use mocapsim::bvh::{Capture, CaptureOptions};
+use mocapsim::sim::export::simulated_bvh;
 use mocapsim::output::{write_bytes, write_file, Overwrite};
 use mocapsim::plot::{LinePlot, Series};
 use mocapsim::sim::{run, Metrics, PreparedCapture, Record, RunInfo, RunOutput, SimConfig};
@@ -32,6 +33,10 @@ pub struct SimulateArgs {
     /// Joints drawn in the plot besides the mean over joints [default: the root and the worst joint].
     #[arg(long = "plot-joint", value_name = "JOINT")]
     pub plot_joints: Vec<String>,
+    /// Write the simulated motion as BVH (the original hierarchy, offsets, channel order and
+    /// frame time; frames numbered like the original).
+    #[arg(long, value_name = "result.bvh")]
+    pub out: Option<PathBuf>,
     /// Write the simulated joint positions per frame, in the layout of `mocapsim positions`.
     #[arg(long, value_name = "sim.csv")]
     pub positions_out: Option<PathBuf>,
@@ -52,14 +57,24 @@ pub struct MetricsDoc<'a> {
     pub run: &'a RunInfo,
 }
 
-/// Loads, prepares and simulates a capture for a configuration; returns the output and the
-/// configuration actually used.
-pub fn simulate_capture(capture: &CaptureArgs, config: &SimConfig, record: Record, source: &str) -> Result<(RunOutput, PreparedCapture), CliError> {
+/// A capture loaded, prepared and simulated.
+pub struct Simulated {
+    /// The capture as loaded.
+    pub capture: Capture,
+    /// Its forward kinematics.
+    pub prepared: PreparedCapture,
+    /// The run.
+    pub out: RunOutput,
+}
+
+/// Loads, prepares and simulates a capture for a configuration. `source` prefixes
+/// configuration errors (the scenario file).
+pub fn simulate_capture(capture: &CaptureArgs, config: &SimConfig, record: Record, source: &str) -> Result<Simulated, CliError> {
     let base = CaptureOptions { position_channels: config.position_channels, tpose: config.tpose, ..CaptureOptions::default() };
     let loaded = capture.load_with(base)?;
     let prepared = PreparedCapture::new(&loaded).with_source(capture.file.display().to_string());
     let out = run(&prepared, config, record).map_err(|e| CliError::BadInput(format!("{source}{e}")))?;
-    Ok((out, prepared))
+    Ok(Simulated { capture: loaded, prepared, out })
 }
 
 fn print_table(out: &RunOutput, file: &Path) {
@@ -156,11 +171,15 @@ fn error_plot(out: &RunOutput, prepared: &PreparedCapture, joints: &[String], fi
 pub fn run_simulate(args: SimulateArgs) -> Result<(), CliError> {
     let started = Instant::now();
     let config = args.sim.config()?;
-    let record = Record { trace: args.trace.is_some() || args.plot.is_some(), poses: args.positions_out.is_some(), momenta: false };
+    let record = Record {
+        trace: args.trace.is_some() || args.plot.is_some(),
+        poses: args.positions_out.is_some() || args.out.is_some(),
+        momenta: false,
+    };
     let overwrite = if args.force { Overwrite::Allow } else { Overwrite::Refuse };
     let file = args.capture.file.clone();
     let inputs: Vec<&Path> = [Some(file.as_path()), args.sim.scenario.as_deref(), args.sim.params.as_deref()].into_iter().flatten().collect();
-    let (mut out, prepared) = simulate_capture(&args.capture, &config, record, &args.sim.source())?;
+    let Simulated { capture, prepared, mut out } = simulate_capture(&args.capture, &config, record, &args.sim.source())?;
     out.metrics.wall_seconds = started.elapsed().as_secs_f64();
     if let Some(path) = &args.trace {
         write_trace(path, &out, &prepared, overwrite, &inputs)?;
@@ -174,6 +193,10 @@ pub fn run_simulate(args: SimulateArgs) -> Result<(), CliError> {
         let rows: Vec<Vec<[f64; 3]>> = out.positions.iter().map(|f| f.iter().map(|p| p.to_array()).collect()).collect();
         let frames = out.frames.iter().zip(&rows).map(|(&f, p)| (f, f as f64 * prepared.frame_time, p.as_slice()));
         write_file(path, overwrite, &inputs, |w| write_positions_csv(w, &prepared.names, frames))?;
+    }
+    if let Some(path) = &args.out {
+        let bvh = simulated_bvh(&capture, &prepared, &out).map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
+        write_file(path, overwrite, &inputs, |w| mocapsim::bvh::write_bvh(&bvh, w))?;
     }
     let doc = MetricsDoc { metrics: &out.metrics, file: file.display().to_string(), run: &out.info };
     if let Some(path) = &args.metrics {

@@ -7,7 +7,7 @@ use crate::config::TuneConfig;
 use crate::monte_carlo::best_of;
 use crate::objective::{Candidate, Evaluation, Objective};
 use crate::outcome::{Control, TuneOutcome};
-use argmin::core::{CostFunction, Error, Executor, State};
+use argmin::core::{CostFunction, Error, Executor};
 use argmin::solver::neldermead::NelderMead;
 use rayon::prelude::*;
 use std::sync::Mutex;
@@ -25,7 +25,7 @@ const SIMPLEX_KVC: f64 = 0.25;
 struct SimplexCost<'a, 'c> {
     objective: &'a Objective<'a>,
     order: usize,
-    log: Mutex<Vec<Evaluation>>,
+    log: &'a Mutex<Vec<Evaluation>>,
     control: &'a Control<'c>,
 }
 
@@ -59,18 +59,17 @@ impl<'a> NelderMeadTuner<'a> {
     }
 
     fn refine(&self, start: (f64, f64), order: usize, control: &Control<'_>) -> Vec<Evaluation> {
-        let cost = SimplexCost { objective: &self.objective, order, log: Mutex::new(Vec::new()), control };
+        let log = Mutex::new(Vec::new());
+        let cost = SimplexCost { objective: &self.objective, order, log: &log, control };
         let (kf, kvc) = start;
         let dkvc = SIMPLEX_KVC * kvc.abs().max(1.0);
         let simplex = vec![vec![kf, kvc], vec![kf * (1.0 + SIMPLEX_KF), kvc], vec![kf, kvc + dkvc]];
-        let solver = match NelderMead::new(simplex).with_sd_tolerance(1e-12) {
-            Ok(s) => s,
-            Err(_) => return cost.log.into_inner().unwrap_or_default(),
-        };
-        let max_iters = self.config.points as u64;
-        // A stop (Ctrl-C) ends the run with an error; what was evaluated is still logged.
-        let _ = Executor::new(&cost, solver).configure(|s| s.max_iters(max_iters)).run().map(|r| r.state().get_best_cost());
-        cost.log.into_inner().unwrap_or_default()
+        if let Ok(solver) = NelderMead::new(simplex).with_sd_tolerance(1e-12) {
+            let max_iters = self.config.points as u64;
+            // A stop (Ctrl-C) ends the run with an error; what was evaluated is still logged.
+            let _ = Executor::new(cost, solver).configure(|s| s.max_iters(max_iters)).run();
+        }
+        log.into_inner().unwrap_or_default()
     }
 
     /// Runs the search on the current rayon pool.

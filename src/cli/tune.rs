@@ -1,0 +1,341 @@
+//! `mocapsim tune`: the paper's Algorithm 1 (or Nelder–Mead) over one or more captures.
+
+use super::capture_args::{PositionChannelsArg, TPoseArg};
+use super::numbers::exact;
+use super::sim_args::SimArgs;
+use super::CliError;
+use indicatif::{ProgressBar, ProgressStyle};
+use mocapsim::bvh::{Capture, CaptureOptions, FrameCount};
+use mocapsim::output::{write_bytes, write_file, Overwrite};
+use mocapsim::plot::{LinePlot, Series};
+use mocapsim::sim::{ControllerKind, PreparedCapture};
+use mocapsim::tune::{tune, Control, Evaluation, Failure, Method, TuneConfig, TuneOutcome};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+/// Search methods on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum MethodArg {
+    /// The paper's Algorithm 1.
+    MonteCarlo,
+    /// An order scan, then Nelder–Mead on (Kf, Kvc) for the best orders.
+    NelderMead,
+    /// Both, one after the other (the result is the better; `--plot` compares them).
+    Both,
+}
+
+/// Arguments of `mocapsim tune`.
+#[derive(Debug, clap::Args)]
+pub struct TuneArgs {
+    /// The captures; the objective is the mean of ē²ρ over them.
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    #[command(flatten)]
+    pub sim: SimArgs,
+    /// Points per run (Algorithm 1); for Nelder–Mead, iterations per refined order.
+    #[arg(long, default_value_t = 100)]
+    pub points: usize,
+    /// Largest central-difference order; every odd order from 3 is tried.
+    #[arg(long, default_value_t = 19)]
+    pub max_order: usize,
+    /// Random seed of the walk.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Chained runs, each seeded with the previous run's best.
+    #[arg(long, default_value_t = 1)]
+    pub runs: usize,
+    /// Half-width of the random step of Kf and Kvc.
+    #[arg(long, default_value_t = 1.0)]
+    pub step: f64,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Search method.
+    #[arg(long, value_enum, default_value_t = MethodArg::MonteCarlo)]
+    pub method: MethodArg,
+    /// Write the best parameters and their metrics as JSON.
+    #[arg(long, value_name = "tuned.json")]
+    pub out: PathBuf,
+    /// Write every evaluated candidate as CSV.
+    #[arg(long, value_name = "points.csv")]
+    pub log: Option<PathBuf>,
+    /// Plot the best error against the number of simulations (PNG).
+    #[arg(long, value_name = "convergence.png")]
+    pub plot: Option<PathBuf>,
+    /// How position channels combine with the joints' OFFSETs [default: auto].
+    #[arg(long, value_enum)]
+    pub position_channels: Option<PositionChannelsArg>,
+    /// Keep or drop a leading T-pose frame [default: auto].
+    #[arg(long, value_enum)]
+    pub tpose: Option<TPoseArg>,
+    /// Replace existing output files.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// One candidate as `tuned.json` lists a run's best.
+#[derive(Serialize)]
+struct CandidateDoc {
+    kf: f64,
+    kvc: f64,
+    order: usize,
+    mean_sq_err: Option<f64>,
+}
+
+/// One method's summary in `tuned.json`.
+#[derive(Serialize)]
+struct MethodDoc {
+    method: &'static str,
+    evaluations: usize,
+    failed: usize,
+    best: Option<CandidateDoc>,
+    run_bests: Vec<Option<CandidateDoc>>,
+    stopped: bool,
+    wall_seconds: f64,
+}
+
+/// The `tuned.json` document: `kf`, `kvc`, `order`, `mean_sq_err`, `evaluations` at the top.
+#[derive(Serialize)]
+struct TunedDoc {
+    kf: f64,
+    kvc: f64,
+    order: usize,
+    mean_sq_err: f64,
+    evaluations: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    kp: Option<f64>,
+    var: f64,
+    controller: &'static str,
+    model: &'static str,
+    files: Vec<String>,
+    per_file_mean_sq_err: Vec<f64>,
+    failed: usize,
+    stopped: bool,
+    seed: u64,
+    points: usize,
+    max_order: usize,
+    runs: usize,
+    step: f64,
+    threads: usize,
+    wall_seconds: f64,
+    simulations_per_second: f64,
+    methods: Vec<MethodDoc>,
+}
+
+fn candidate(e: &Evaluation) -> CandidateDoc {
+    CandidateDoc { kf: e.candidate.kf, kvc: e.candidate.kvc, order: e.candidate.order, mean_sq_err: e.mean_sq_err }
+}
+
+fn load_captures(args: &TuneArgs, config: &mocapsim::sim::SimConfig) -> Result<Vec<PreparedCapture>, CliError> {
+    let options = CaptureOptions {
+        position_channels: args.position_channels.map_or(config.position_channels, |p| match p {
+            PositionChannelsArg::Auto => mocapsim::bvh::PositionChannels::Auto,
+            PositionChannelsArg::Replace => mocapsim::bvh::PositionChannels::Replace,
+            PositionChannelsArg::Add => mocapsim::bvh::PositionChannels::Add,
+        }),
+        tpose: args.tpose.map_or(config.tpose, |t| match t {
+            TPoseArg::Auto => mocapsim::bvh::TPosePolicy::Auto,
+            TPoseArg::Keep => mocapsim::bvh::TPosePolicy::Keep,
+            TPoseArg::Drop => mocapsim::bvh::TPosePolicy::Drop,
+        }),
+        frame_count: FrameCount::Strict,
+    };
+    args.files
+        .iter()
+        .map(|f| Ok(PreparedCapture::new(&Capture::load(f, options)?).with_source(f.display().to_string())))
+        .collect()
+}
+
+fn write_log(path: &Path, outcomes: &[(Method, &TuneOutcome)], overwrite: Overwrite, inputs: &[&Path]) -> Result<(), CliError> {
+    write_file(path, overwrite, inputs, |w| {
+        writeln!(w, "method,index,run,kf,kvc,order,mean_sq_err,var,status,failed_file,failed_frame")?;
+        for (method, outcome) in outcomes {
+            for e in &outcome.evaluations {
+                let (status, file, frame) = match &e.failure {
+                    None => ("ok", String::new(), String::new()),
+                    Some(Failure::Diverged { file, frame }) => ("diverged", file.to_string(), frame.to_string()),
+                    Some(Failure::Invalid { .. }) => ("invalid", String::new(), String::new()),
+                };
+                let err = e.mean_sq_err.map(exact).unwrap_or_default();
+                writeln!(
+                    w,
+                    "{},{},{},{},{},{},{err},{},{status},{file},{frame}",
+                    method.name(),
+                    e.index,
+                    e.run,
+                    exact(e.candidate.kf),
+                    exact(e.candidate.kvc),
+                    e.candidate.order,
+                    exact(e.var)
+                )?;
+            }
+        }
+        Ok(())
+    })?;
+    Ok(())
+}
+
+fn convergence_plot(outcomes: &[(Method, &TuneOutcome)], title: &str) -> LinePlot {
+    let series = outcomes
+        .iter()
+        .map(|(m, o)| {
+            let points = o.best_so_far().iter().enumerate().filter_map(|(i, b)| b.map(|v| ((i + 1) as f64, v))).collect();
+            Series::new(m.name(), points)
+        })
+        .collect();
+    LinePlot { title: format!("Best ē²ρ against simulations: {title}"), x_label: "simulations".into(), y_label: "best mean squared error (BVH units²)".into(), series, log_y: true }
+}
+
+/// Runs `mocapsim tune`.
+pub fn run_tune(args: TuneArgs) -> Result<(), CliError> {
+    let started = Instant::now();
+    if args.sim.order.is_some() {
+        return Err(CliError::BadInput("--order: tune searches the order itself; use --max-order".into()));
+    }
+    let base = args.sim.config()?;
+    let captures = load_captures(&args, &base)?;
+    let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let methods: Vec<Method> = match args.method {
+        MethodArg::MonteCarlo => vec![Method::MonteCarlo],
+        MethodArg::NelderMead => vec![Method::NelderMead],
+        MethodArg::Both => vec![Method::MonteCarlo, Method::NelderMead],
+    };
+    let overwrite = if args.force { Overwrite::Allow } else { Overwrite::Refuse };
+    if overwrite == Overwrite::Refuse {
+        for p in [Some(&args.out), args.log.as_ref(), args.plot.as_ref()].into_iter().flatten() {
+            if p.exists() {
+                return Err(CliError::BadInput(format!("{}: already exists (use --force to replace it)", p.display())));
+            }
+        }
+    }
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = stop.clone();
+        // A second Ctrl-C while the best result is being written is ignored; it is quick.
+        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+    }
+    let mut outcomes: Vec<(Method, TuneOutcome, f64)> = Vec::new();
+    for method in methods {
+        let config = TuneConfig {
+            base: base.clone(),
+            seed_kf: args.sim.kf,
+            seed_kvc: args.sim.kvc,
+            points: args.points,
+            max_order: args.max_order,
+            seed: args.seed,
+            runs: args.runs,
+            step: args.step,
+            method,
+        };
+        config.validate().map_err(|e| CliError::BadInput(format!("--{e}")))?;
+        let orders = config.orders().len();
+        let expected = match method {
+            Method::MonteCarlo => config.runs * config.points * orders,
+            Method::NelderMead => config.runs * (orders + 2 * config.points * 2),
+        };
+        let bar = ProgressBar::new(expected as u64);
+        bar.set_style(
+            ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} sims, {per_sec}, ETA {eta}, best ē²ρ {msg}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar())
+                .progress_chars("=> "),
+        );
+        bar.set_prefix(method.name());
+        let best = Mutex::new(f64::INFINITY);
+        let on_evaluation = |e: &Evaluation| {
+            if let Some(v) = e.mean_sq_err {
+                if let Ok(mut b) = best.lock() {
+                    if v < *b {
+                        *b = v;
+                        bar.set_message(format!("{v:.6}"));
+                    }
+                }
+            }
+            bar.inc(1);
+        };
+        let t0 = Instant::now();
+        let outcome = tune(&captures, &config, threads, &Control { stop: &stop, on_evaluation: &on_evaluation }).map_err(|e| CliError::BadInput(e.to_string()))?;
+        bar.finish_and_clear();
+        let seconds = t0.elapsed().as_secs_f64();
+        eprintln!("{}: {} simulations in {:.2} s ({:.1}/s) on {threads} thread(s){}", method.name(), outcome.evaluations.len(), seconds, outcome.evaluations.len() as f64 / seconds, if outcome.stopped { ", stopped" } else { "" });
+        outcomes.push((method, outcome, seconds));
+        if stop.load(Ordering::Relaxed) {
+            break;
+        }
+    }
+    let best = outcomes
+        .iter()
+        .filter_map(|(_, o, _)| o.best.as_ref())
+        .fold(None::<&Evaluation>, |b, e| if e.beats(b) { Some(e) } else { b });
+    let evaluations: usize = outcomes.iter().map(|(_, o, _)| o.evaluations.len()).sum();
+    let inputs: Vec<&Path> = args.files.iter().map(PathBuf::as_path).chain(args.sim.scenario.as_deref()).chain(args.sim.params.as_deref()).collect();
+    let views: Vec<(Method, &TuneOutcome)> = outcomes.iter().map(|(m, o, _)| (*m, o)).collect();
+    if let Some(path) = &args.log {
+        write_log(path, &views, overwrite, &inputs)?;
+    }
+    if let Some(path) = &args.plot {
+        let title = args.files.iter().map(|f| f.file_name().map_or_else(|| f.display().to_string(), |n| n.to_string_lossy().into_owned())).collect::<Vec<_>>().join(", ");
+        let png = convergence_plot(&views, &title).to_png(1000, 560).map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
+        write_bytes(path, overwrite, &inputs, &png)?;
+    }
+    let Some(best) = best else {
+        let failed: usize = outcomes.iter().map(|(_, o, _)| o.failures()).sum();
+        return Err(CliError::Failed(format!("every one of the {failed} candidates diverged or was invalid; try a smaller --step or another seed pair (--kf, --kvc)")));
+    };
+    let wall = started.elapsed().as_secs_f64();
+    let kp = (base.controller == ControllerKind::Pd).then(|| best.candidate.kf * best.candidate.kf / 4.0).filter(|_| base.kp.is_none()).or(base.kp);
+    let doc = TunedDoc {
+        kf: best.candidate.kf,
+        kvc: best.candidate.kvc,
+        order: best.candidate.order,
+        mean_sq_err: best.mean_sq_err.unwrap_or(f64::NAN),
+        evaluations,
+        kp,
+        var: best.var,
+        controller: base.controller.name(),
+        model: base.model.name(),
+        files: args.files.iter().map(|f| f.display().to_string()).collect(),
+        per_file_mean_sq_err: best.per_file.clone(),
+        failed: outcomes.iter().map(|(_, o, _)| o.failures()).sum(),
+        stopped: outcomes.iter().any(|(_, o, _)| o.stopped),
+        seed: args.seed,
+        points: args.points,
+        max_order: args.max_order,
+        runs: args.runs,
+        step: args.step,
+        threads,
+        wall_seconds: wall,
+        simulations_per_second: evaluations as f64 / outcomes.iter().map(|(_, _, s)| s).sum::<f64>().max(1e-9),
+        methods: outcomes
+            .iter()
+            .map(|(m, o, s)| MethodDoc {
+                method: m.name(),
+                evaluations: o.evaluations.len(),
+                failed: o.failures(),
+                best: o.best.as_ref().map(candidate),
+                run_bests: o.run_bests.iter().map(|b| b.as_ref().map(candidate)).collect(),
+                stopped: o.stopped,
+                wall_seconds: *s,
+            })
+            .collect(),
+    };
+    let text = serde_json::to_string_pretty(&doc).map_err(|e| CliError::Failed(e.to_string()))?;
+    write_bytes(&args.out, overwrite, &inputs, format!("{text}\n").as_bytes())?;
+    println!(
+        "best: kf {} kvc {} order {} → ē²ρ {:.6} BVH units² ({} simulations, {} failed){}",
+        exact(doc.kf),
+        exact(doc.kvc),
+        doc.order,
+        doc.mean_sq_err,
+        doc.evaluations,
+        doc.failed,
+        if doc.stopped { "; stopped early by Ctrl-C, best so far written" } else { "" }
+    );
+    println!("wrote {}", args.out.display());
+    if doc.stopped {
+        return Err(CliError::Interrupted("stopped by Ctrl-C; the best result so far was written".into()));
+    }
+    Ok(())
+}

@@ -1,0 +1,87 @@
+//! Algorithm 1 drawn up front and evaluated in parallel gives exactly the sequential
+//! algorithm's answer, for any thread count; diverged candidates are recorded and never chosen;
+//! chained runs start from the previous run's best; Nelder–Mead beats the walk's best with
+//! fewer simulations.
+
+use mocapsim_bvh::{Capture, CaptureOptions};
+use mocapsim_sim::{ControllerKind, PreparedCapture, SimConfig};
+use mocapsim_tune::{tune, Control, Evaluation, Method, MonteCarloTuner, Objective, TuneConfig};
+use std::sync::atomic::AtomicBool;
+
+fn capture(name: &str, frames: [usize; 2]) -> (PreparedCapture, SimConfig) {
+    let path = format!("{}/../fixtures/bvh/{name}", env!("CARGO_MANIFEST_DIR"));
+    let c = PreparedCapture::new(&Capture::load(path, CaptureOptions::default()).unwrap());
+    // The paper's setting: its law, simulated in BVH units.
+    let base = SimConfig { controller: ControllerKind::Paper, unit_scale: Some(1.0), frames: Some(frames), ..SimConfig::default() };
+    (c, base)
+}
+
+fn key(e: &Evaluation) -> (u64, u64, usize, Option<u64>) {
+    (e.candidate.kf.to_bits(), e.candidate.kvc.to_bits(), e.candidate.order, e.mean_sq_err.map(f64::to_bits))
+}
+
+fn run(captures: &[PreparedCapture], config: &TuneConfig, threads: usize) -> mocapsim_tune::TuneOutcome {
+    let stop = AtomicBool::new(false);
+    tune(captures, config, threads, &Control { stop: &stop, on_evaluation: &|_| {} }).unwrap()
+}
+
+#[test]
+fn parallel_equals_sequential_for_any_thread_count() {
+    let (c, base) = capture("141_02.bvh", [1, 60]);
+    let captures = vec![c];
+    let config = TuneConfig { base, points: 6, max_order: 7, seed: 42, runs: 2, step: 4.0, ..TuneConfig::default() };
+    let sequential = MonteCarloTuner::new(Objective::new(&captures, config.base.clone()), config.clone()).run_sequential();
+    assert_eq!(sequential.evaluations.len(), 2 * 6 * 3);
+    for threads in [1, 2, 3] {
+        let parallel = run(&captures, &config, threads);
+        let a: Vec<_> = parallel.evaluations.iter().map(key).collect();
+        let b: Vec<_> = sequential.evaluations.iter().map(key).collect();
+        assert_eq!(a, b, "{threads} threads");
+        assert_eq!(parallel.best.as_ref().map(key), sequential.best.as_ref().map(key), "{threads} threads");
+    }
+    // The second run starts from the first run's best pair.
+    let first_best = sequential.run_bests[0].as_ref().unwrap();
+    let second_start = &sequential.evaluations[6 * 3];
+    assert_eq!((second_start.candidate.kf, second_start.candidate.kvc), (first_best.candidate.kf, first_best.candidate.kvc));
+    assert!(sequential.run_bests[1].as_ref().unwrap().mean_sq_err <= first_best.mean_sq_err);
+}
+
+#[test]
+fn diverged_candidates_are_recorded_and_never_chosen() {
+    let (c, base) = capture("02_01.bvh", [1, 120]);
+    let captures = vec![c];
+    // A walk from an unstable Kf: its first candidates fly apart, later ones may not.
+    let config = TuneConfig { base, seed_kf: Some(2000.0), points: 3, max_order: 3, step: 900.0, seed: 3, ..TuneConfig::default() };
+    let outcome = run(&captures, &config, 2);
+    assert!(outcome.failures() > 0);
+    if let Some(best) = &outcome.best {
+        assert!(best.failure.is_none() && best.mean_sq_err.is_some());
+    }
+    let all_bad = TuneConfig { seed_kf: Some(5000.0), step: 0.0, ..config };
+    let outcome = run(&captures, &all_bad, 2);
+    assert_eq!(outcome.failures(), outcome.evaluations.len());
+    assert!(outcome.best.is_none());
+}
+
+#[test]
+fn the_mean_over_captures_is_the_objective() {
+    let (a, base) = capture("141_02.bvh", [1, 40]);
+    let (b, _) = capture("12_01.bvh", [1, 40]);
+    let both = vec![a.clone(), b.clone()];
+    let config = TuneConfig { base, points: 1, max_order: 3, ..TuneConfig::default() };
+    let e = &run(&both, &config, 2).evaluations[0];
+    let single = |c: PreparedCapture| run(&[c], &config, 1).evaluations[0].mean_sq_err.unwrap();
+    let expected = (single(a) + single(b)) / 2.0;
+    assert_eq!(e.mean_sq_err.unwrap().to_bits(), expected.to_bits());
+}
+
+#[test]
+fn nelder_mead_beats_the_walk_with_fewer_simulations() {
+    let (c, base) = capture("141_02.bvh", [1, 112]);
+    let captures = vec![c];
+    let mc = run(&captures, &TuneConfig { base: base.clone(), points: 30, max_order: 9, seed: 1, ..TuneConfig::default() }, 2);
+    let nm = run(&captures, &TuneConfig { base, points: 20, max_order: 9, method: Method::NelderMead, ..TuneConfig::default() }, 2);
+    assert!(nm.evaluations.len() < mc.evaluations.len(), "{} vs {}", nm.evaluations.len(), mc.evaluations.len());
+    let (m, n) = (mc.best.unwrap().mean_sq_err.unwrap(), nm.best.unwrap().mean_sq_err.unwrap());
+    assert!(n < m, "Nelder–Mead {n} vs Monte Carlo {m}");
+}
