@@ -1,0 +1,96 @@
+//! `mocapsim info` and `mocapsim positions` on real captures, and what bad input gets: a
+//! located message, exit code 2, no panic and no partial output file.
+
+mod common;
+use common::*;
+
+#[test]
+fn info_reports_the_cmu_t_pose_units_and_hierarchy() {
+    let o = mocapsim(["info", fixture("141_02.bvh").to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["frames"], 113);
+    assert_eq!(v["joint_count"], 31);
+    assert_eq!(v["end_site_count"], 7);
+    assert_eq!(v["channel_count"], 96);
+    assert_eq!(v["tpose"]["detected"], true);
+    assert_eq!(v["tpose"]["dropped"], true);
+    assert_eq!(v["first_frame"], 1);
+    assert_eq!(v["units"]["metres_per_unit"], 0.056444);
+    assert_eq!(v["up_axis"], "+Y");
+    assert_eq!(v["joints"][0]["position_channels"], "replace");
+    let text = stdout(&mocapsim(["info", fixture("141_02.bvh").to_str().unwrap()]));
+    assert!(text.contains("T-pose:      frame 0 detected, dropped") && text.contains("CMU units"), "{text}");
+}
+
+#[test]
+fn positions_csv_layout_and_t_pose_choice() {
+    let o = mocapsim(["positions", fixture("141_02.bvh").to_str().unwrap()]);
+    assert!(o.status.success());
+    let text = stdout(&o);
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("frame,time,joint,x,y,z"));
+    assert!(lines.next().unwrap().starts_with("1,0.0166667,Hips,-25.0203,15.3919,-4.9147"));
+    assert_eq!(text.lines().count(), 1 + 112 * 31);
+    let kept = stdout(&mocapsim(["positions", fixture("141_02.bvh").to_str().unwrap(), "--tpose", "keep"]));
+    assert_eq!(kept.lines().count(), 1 + 113 * 31);
+    assert!(kept.lines().nth(1).unwrap().starts_with("0,0,Hips,"));
+    let ends = stdout(&mocapsim(["positions", fixture("141_02.bvh").to_str().unwrap(), "--end-sites"]));
+    assert!(ends.contains(",LeftToeBase_End,"));
+}
+
+#[test]
+fn positions_json_and_out_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("p.json");
+    let o = mocapsim(["positions", fixture("02_01.bvh").to_str().unwrap(), "--json", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&out);
+    assert_eq!(v["joints"].as_array().unwrap().len(), 31);
+    assert_eq!(v["frames"].as_array().unwrap().len(), 343);
+    assert_eq!(v["frames"][0]["frame"], 1);
+}
+
+#[test]
+fn malformed_input_is_a_located_error_with_exit_code_2_and_no_output_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.bvh");
+    std::fs::write(&bad, "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n}\n").unwrap();
+    let out = dir.path().join("out.csv");
+    let o = mocapsim(["positions", bad.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let msg = stderr(&o);
+    assert!(msg.contains(&format!("{}:5:1: expected OFFSET value 3 of 3 (a number), found `}}`", bad.display())), "{msg}");
+    assert!(!msg.contains("panicked"));
+    assert!(!out.exists());
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "no temporary file left behind");
+    let missing = mocapsim(["info", dir.path().join("nope.bvh").to_str().unwrap()]);
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(stderr(&missing).contains("nope.bvh: cannot read file"));
+}
+
+#[test]
+fn every_shared_malformed_file_exits_2_without_panicking() {
+    let Some(dir) = shared("malformed") else { return };
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        let o = mocapsim(["info", path.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{}", path.display());
+        let msg = stderr(&o);
+        assert!(msg.contains(&format!("{}:", path.display())) && msg.contains(": expected ") && !msg.contains("panicked"), "{msg}");
+    }
+}
+
+#[test]
+fn every_well_formed_shared_file_gets_info() {
+    let Some(dir) = shared("") else { return };
+    for sub in ["cmu", "cmu/variants", "other"] {
+        for entry in std::fs::read_dir(dir.join(sub)).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "bvh") {
+                let o = mocapsim(["info", path.to_str().unwrap(), "--json"]);
+                assert!(o.status.success(), "{}: {}", path.display(), stderr(&o));
+            }
+        }
+    }
+}
