@@ -15,8 +15,8 @@ const GROUND_GROUPS: InteractionGroups = InteractionGroups::new(Group::GROUP_2, 
 /// Biased solver sweeps per substep: a second one halves joint drift at no measurable cost.
 const PGS_ITERATIONS: usize = 2;
 
-/// Sweeps on demanding frames (more than two substeps: fast turns, or a glitch of the capture
-/// that the links must be held through).
+/// Sweeps on demanding frames (very fast turns, or a glitch of the capture that the links must
+/// be held through).
 const PGS_ITERATIONS_DEMANDING: usize = 4;
 
 /// A body's initial pose and velocity.
@@ -84,6 +84,8 @@ impl PhysicsWorld {
         params.dt = dt;
         params.num_solver_iterations = setup.substeps.for_rotation(0.0);
         params.num_internal_pgs_iterations = PGS_ITERATIONS;
+        // Rapier's post-update relaxation sweep made no difference to the links' gaps here.
+        params.num_internal_stabilization_iterations = 0;
         // Rapier's tolerances are in metres; scale them with the figure (BVH units are ~17× larger).
         params.length_unit = (setup.figure_height / 1.7) as f32;
         // The ground is a half-space, which nothing can tunnel through; CCD would only cost time.
@@ -186,10 +188,10 @@ impl PhysicsWorld {
         b.add_torque(torque, false);
     }
 
-    /// Advances one frame in `substeps` substeps.
-    pub fn step(&mut self, substeps: usize) {
+    /// Advances one frame in `substeps` substeps, with extra solver sweeps when `demanding`.
+    pub fn step(&mut self, substeps: usize, demanding: bool) {
         self.params.num_solver_iterations = substeps;
-        self.params.num_internal_pgs_iterations = if substeps > 2 { PGS_ITERATIONS_DEMANDING } else { PGS_ITERATIONS };
+        self.params.num_internal_pgs_iterations = if demanding { PGS_ITERATIONS_DEMANDING } else { PGS_ITERATIONS };
         self.pipeline.step(
             self.gravity,
             &self.params,
