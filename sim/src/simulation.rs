@@ -10,6 +10,12 @@ use crate::setup::{ConfigError, RunSetup};
 use crate::world::{InitialBody, PhysicsWorld};
 use glam::{DQuat, DVec3, Quat, Vec3};
 
+/// Frames whose targets accelerate beyond this (m/s², 10 g) get extra solver sweeps.
+pub const DEMANDING_ACCELERATION: f32 = 98.1;
+
+/// Frames needing more than this many substeps get extra solver sweeps too.
+pub const DEMANDING_SUBSTEPS: usize = 5;
+
 /// A body is taken to have flown apart when its reference point is this many figure heights
 /// from where the capture puts it…
 pub const DIVERGENCE_HEIGHTS: f64 = 5.0;
@@ -110,6 +116,8 @@ pub struct Simulation {
     /// Under `pd` with velocity scales: the capture's pose with scaled joint turning, which the
     /// targets then follow (see [`ScaledMotion`]); the parent of each joint.
     scaled: Option<(ScaledMotion, Vec<Option<usize>>)>,
+    /// Simulation units per metre.
+    units_per_metre: f32,
 }
 
 impl Simulation {
@@ -190,6 +198,7 @@ impl Simulation {
             diverged: None,
             substeps_used: 0,
             scaled,
+            units_per_metre: (setup.space.scale / setup.metres_per_unit) as f32,
             setup,
             plan,
         })
@@ -251,6 +260,16 @@ impl Simulation {
             .map(|(_, (c, n))| (n.rotation * c.rotation.inverse()).normalize().angle_between(Quat::IDENTITY))
             .fold(0.0f32, f32::max);
         let substeps = self.setup.substeps.for_rotation(turn);
+        // A target accelerating beyond 10 g is a violent frame (a kick's snap, or a capture's
+        // glitch): the links get extra solver sweeps to hold through it.
+        let h2 = (self.dt * self.dt) as f32;
+        let jerk = self
+            .prev
+            .iter()
+            .zip(self.current.iter().zip(&self.next))
+            .map(|(p, (c, n))| (n.com - 2.0 * c.com + p.com).length() / h2)
+            .fold(0.0f32, f32::max);
+        let demanding = substeps > DEMANDING_SUBSTEPS || jerk > DEMANDING_ACCELERATION * self.units_per_metre;
         let k = substeps as u32;
         self.substeps_used += substeps as u64;
         for (i, body) in self.plan.bodies.iter().enumerate() {
@@ -267,7 +286,7 @@ impl Simulation {
             };
             self.world.set_control(i, force, torque);
         }
-        self.world.step(substeps);
+        self.world.step(substeps, demanding);
         self.frame = frame;
         std::mem::swap(&mut self.prev, &mut self.current);
         std::mem::swap(&mut self.current, &mut self.next);
