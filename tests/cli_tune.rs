@@ -54,3 +54,37 @@ fn both_methods_plot_their_convergence() {
     assert_eq!(v["methods"].as_array().unwrap().len(), 2);
     assert!(std::fs::read(&plot).unwrap().starts_with(b"\x89PNG"));
 }
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_stops_cleanly_and_still_writes_the_best_so_far() {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("t.json");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_mocapsim"))
+        .args(["tune", "fixtures/bvh/12_01.bvh", "--controller", "paper", "--unit-scale", "1", "--points", "100000", "--max-order", "19", "--threads", "1", "--out"])
+        .arg(&out)
+        .current_dir(root())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // Let a few simulations finish, then interrupt as a terminal's Ctrl-C would.
+    std::thread::sleep(Duration::from_millis(2500));
+    let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(status.success());
+    let started = Instant::now();
+    let code = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s.code();
+        }
+        assert!(started.elapsed() < Duration::from_secs(60), "tune did not stop after Ctrl-C");
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    assert_eq!(code, Some(130));
+    let v = json(&out);
+    assert_eq!(v["stopped"], true);
+    assert!(v["evaluations"].as_u64().unwrap() >= 1 && v["evaluations"].as_u64().unwrap() < 100000 * 9);
+    assert!(v["mean_sq_err"].as_f64().unwrap().is_finite());
+}

@@ -84,8 +84,6 @@ impl PhysicsWorld {
         params.dt = dt;
         params.num_solver_iterations = setup.substeps.for_rotation(0.0);
         params.num_internal_pgs_iterations = PGS_ITERATIONS;
-        // Rapier's post-update relaxation sweep made no difference to the links' gaps here.
-        params.num_internal_stabilization_iterations = 0;
         // Rapier's tolerances are in metres; scale them with the figure (BVH units are ~17× larger).
         params.length_unit = (setup.figure_height / 1.7) as f32;
         // The ground is a half-space, which nothing can tunnel through; CCD would only cost time.
