@@ -1,0 +1,376 @@
+//! The eframe application: window layout, state, and wiring between the parts.
+
+mod files;
+mod messages;
+mod plot;
+mod screenshot;
+mod settings_panel;
+mod timeline;
+mod view3d;
+
+use std::sync::{Arc, Mutex};
+
+use eframe::egui;
+
+use crate::backend::Backend;
+use crate::playback::Playback;
+use crate::render::{render_stills, save_png};
+use crate::settings::Settings;
+use crate::worker::{Event, Task, Worker};
+use files::{FileAction, FilePaths};
+use messages::Messages;
+use screenshot::Screenshot;
+pub use screenshot::ScreenshotRequest;
+use settings_panel::SettingsPanel;
+use timeline::Timeline;
+use view3d::{View3d, ViewGpu};
+
+/// Options for [`run_viewer_with`].
+#[derive(Clone, Debug)]
+pub struct ViewerOptions {
+    /// Window title.
+    pub title: String,
+    /// Screenshot-and-quit mode.
+    pub screenshot: Option<ScreenshotRequest>,
+}
+
+/// Opens the viewer window titled `title` and runs until it is closed.
+pub fn run_viewer(backend: Box<dyn Backend>, initial: Settings, title: String) -> Result<(), String> {
+    run_viewer_with(
+        backend,
+        initial,
+        ViewerOptions {
+            title,
+            screenshot: None,
+        },
+    )
+}
+
+/// Like [`run_viewer`], with extra options (e.g. a screenshot).
+pub fn run_viewer_with(
+    backend: Box<dyn Backend>,
+    initial: Settings,
+    options: ViewerOptions,
+) -> Result<(), String> {
+    let outcome: Arc<Mutex<Option<Result<(), String>>>> = Arc::new(Mutex::new(None));
+    let native = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title(options.title.clone())
+            .with_inner_size([1280.0, 800.0])
+            .with_min_inner_size([640.0, 480.0]),
+        renderer: eframe::Renderer::Wgpu,
+        // The 3D view brings its own depth buffer and MSAA; the egui pass needs neither.
+        multisampling: 1,
+        depth_buffer: 0,
+        ..Default::default()
+    };
+    let app_outcome = Arc::clone(&outcome);
+    eframe::run_native(
+        &options.title,
+        native,
+        Box::new(move |cc| {
+            let app = ViewerApp::new(cc, Arc::from(backend), initial, options.screenshot, app_outcome)?;
+            Ok(Box::new(app))
+        }),
+    )
+    .map_err(|e| {
+        format!(
+            "could not run the viewer window ({e}). If no graphics adapter is available, on Debian \
+             `apt-get install mesa-vulkan-drivers` provides a software Vulkan driver (lavapipe)."
+        )
+    })?;
+    let result = outcome
+        .lock()
+        .map_err(|_| "viewer state was poisoned".to_string())?
+        .take();
+    result.unwrap_or(Ok(()))
+}
+
+/// The viewer's state.
+struct ViewerApp {
+    worker: Worker,
+    /// Settings as edited in the side panel.
+    settings: Settings,
+    /// Settings of the last simulation request.
+    requested: Settings,
+    playback: Option<Playback>,
+    mean_series: Vec<[f64; 2]>,
+    timeline: Timeline,
+    view: View3d,
+    selected: Option<usize>,
+    hovered: Option<usize>,
+    settings_panel: SettingsPanel,
+    files: FilePaths,
+    messages: Messages,
+    settings_error: Option<String>,
+    screenshot: Option<Screenshot>,
+    outcome: Arc<Mutex<Option<Result<(), String>>>>,
+}
+
+impl ViewerApp {
+    fn new(
+        cc: &eframe::CreationContext<'_>,
+        backend: Arc<dyn Backend>,
+        initial: Settings,
+        screenshot: Option<ScreenshotRequest>,
+        outcome: Arc<Mutex<Option<Result<(), String>>>>,
+    ) -> Result<ViewerApp, String> {
+        let render_state = cc
+            .wgpu_render_state
+            .as_ref()
+            .ok_or("the viewer needs eframe's wgpu renderer, which did not start")?;
+        let gpu = ViewGpu::new(&render_state.device, render_state.target_format);
+        render_state.renderer.write().callback_resources.insert(gpu);
+        let ctx = cc.egui_ctx.clone();
+        let mut worker = Worker::new(backend, Arc::new(move || ctx.request_repaint()));
+        let mut messages = Messages::default();
+        let settings_error = initial.validate().err();
+        match &settings_error {
+            None => worker.simulate(initial.clone()),
+            Some(e) => messages.error(format!("Initial settings are invalid: {e}")),
+        }
+        let screenshot = screenshot.map(Screenshot::new);
+        Ok(ViewerApp {
+            worker,
+            requested: initial.clone(),
+            settings: initial,
+            playback: None,
+            mean_series: Vec::new(),
+            timeline: Timeline::default(),
+            view: View3d::default(),
+            selected: None,
+            hovered: None,
+            settings_panel: SettingsPanel::default(),
+            files: FilePaths::default(),
+            messages,
+            settings_error,
+            screenshot,
+            outcome,
+        })
+    }
+
+    /// Applies everything the worker threads reported.
+    fn handle_events(&mut self) {
+        for event in self.worker.poll() {
+            match event {
+                Event::Progress(_) => {}
+                Event::Simulated {
+                    result: Ok(playback), ..
+                } => self.set_playback(playback),
+                Event::Simulated {
+                    settings,
+                    result: Err(e),
+                } => {
+                    let current = if settings == self.settings {
+                        ""
+                    } else {
+                        " (for earlier settings)"
+                    };
+                    self.messages.error(format!("Simulation failed{current}: {e}"));
+                }
+                Event::ScenarioLoaded(Ok(settings)) => {
+                    self.settings = settings;
+                    self.messages.info("Scenario loaded");
+                }
+                Event::ScenarioLoaded(Err(e)) | Event::TaskDone(Err(e)) => self.messages.error(e),
+                Event::TaskDone(Ok(msg)) => self.messages.info(msg),
+            }
+        }
+    }
+
+    fn set_playback(&mut self, playback: Playback) {
+        if let Some(d) = playback.diverged_at {
+            self.messages.error(format!(
+                "The simulation diverged at frame {}; frames after it are not meaningful.",
+                playback.frame_number(d)
+            ));
+        }
+        let aspect = self.view.size_px.0 as f32 / self.view.size_px.1.max(1) as f32;
+        self.view.frame_once(&playback, aspect);
+        self.mean_series = plot::mean_error_series(&playback);
+        self.timeline.index = self.timeline.index.min(playback.num_frames().saturating_sub(1));
+        let joints = playback.joint_names.len();
+        self.selected = self.selected.filter(|&j| j < joints);
+        self.playback = Some(playback);
+    }
+
+    /// Starts a simulation when the edited settings differ from the last request.
+    fn resimulate_if_changed(&mut self) {
+        if self.settings == self.requested {
+            return;
+        }
+        match self.settings.validate() {
+            Ok(()) => {
+                self.settings_error = None;
+                self.requested = self.settings.clone();
+                self.worker.simulate(self.settings.clone());
+            }
+            Err(e) => self.settings_error = Some(e),
+        }
+    }
+
+    fn file_action(&mut self, action: FileAction) {
+        let s = self.settings.clone();
+        match action {
+            FileAction::ExportBvh(path) => self.worker.run_task(Task::ExportBvh(s, path)),
+            FileAction::ExportMetrics(path) => self.worker.run_task(Task::ExportMetrics(s, path)),
+            FileAction::LoadScenario(path) => self.worker.run_task(Task::LoadScenario(path)),
+            FileAction::SaveScenario(path) => self.worker.run_task(Task::SaveScenario(s, path)),
+            FileAction::SavePng(path) => {
+                let Some(playback) = &self.playback else {
+                    self.messages
+                        .error("Nothing to save yet: no simulation has finished.");
+                    return;
+                };
+                let frame = self.view.scene(playback, self.timeline.index, self.selected);
+                let size = self.view.size_px;
+                self.worker.run_task(Task::Custom(
+                    "png".into(),
+                    Box::new(move || {
+                        render_stills(&[frame], size)
+                            .and_then(|image| save_png(&image, &path))
+                            .map(|()| format!("Saved still to {}", path.display()))
+                            .map_err(|e| format!("PNG export failed: {e}"))
+                    }),
+                ));
+            }
+        }
+    }
+
+    fn side_panel(&mut self, ui: &mut egui::Ui) {
+        ui.heading("Simulation");
+        self.settings_panel.ui(ui, &mut self.settings, self.selected);
+        if let Some(e) = &self.settings_error {
+            ui.colored_label(egui::Color32::from_rgb(255, 90, 80), e);
+        }
+        if self.worker.is_simulating() {
+            ui.add(
+                egui::ProgressBar::new(self.worker.progress())
+                    .show_percentage()
+                    .text("simulating…"),
+            );
+        }
+        ui.separator();
+        ui.heading("View");
+        ui.horizontal(|ui| {
+            ui.checkbox(&mut self.view.follow_root, "Follow root");
+            if ui.button("Frame all").clicked()
+                && let Some(p) = &self.playback
+            {
+                let aspect = self.view.size_px.0 as f32 / self.view.size_px.1.max(1) as f32;
+                let frame =
+                    crate::render::SceneFrame::from_playback(p, self.timeline.index, self.view.camera);
+                self.view.camera.frame_scene(frame.points(), aspect);
+            }
+        });
+        match (self.selected, &self.playback) {
+            (Some(j), Some(p)) => {
+                ui.horizontal(|ui| {
+                    ui.label(format!("Selected: {}", p.joint_name(j)));
+                    if ui.small_button("clear").clicked() {
+                        self.selected = None;
+                    }
+                });
+            }
+            _ => {
+                ui.weak("Click a body to select its joint.");
+            }
+        }
+        ui.separator();
+        ui.heading("Files");
+        match self.files.ui(ui) {
+            Ok(Some(action)) => self.file_action(action),
+            Ok(None) => {}
+            Err(e) => self.messages.error(e),
+        }
+        if self.worker.tasks_running() > 0 {
+            ui.horizontal(|ui| {
+                ui.spinner();
+                ui.label("working…");
+            });
+        }
+    }
+
+    fn handle_screenshot(&mut self, ctx: &egui::Context) {
+        let Some(shot) = &mut self.screenshot else { return };
+        let Some(result) = shot.poll(ctx, self.playback.is_some()) else {
+            return;
+        };
+        match &result {
+            Ok(()) => eprintln!("screenshot saved to {}", shot.path().display()),
+            Err(e) => eprintln!("screenshot failed: {e}"),
+        }
+        if let Ok(mut outcome) = self.outcome.lock() {
+            *outcome = Some(result);
+        }
+        self.screenshot = None;
+        ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+    }
+}
+
+impl eframe::App for ViewerApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        self.handle_events();
+        let frames = self.playback.as_ref().map_or(0, Playback::num_frames);
+        self.timeline.handle_keys(&ctx, frames);
+        if let Some(p) = &self.playback {
+            // Real elapsed time (egui's `stable_dt` assumes 60 fps when frames are slow),
+            // capped so a stall does not jump far ahead.
+            let dt = f64::from(ctx.input(|i| i.unstable_dt).min(1.0));
+            self.timeline.advance(dt, p.frame_time, frames);
+            if self.timeline.playing {
+                ctx.request_repaint();
+            }
+        }
+
+        egui::Panel::left("side panel")
+            .resizable(true)
+            .default_size(330.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.side_panel(ui));
+            });
+        if let Some(p) = &self.playback {
+            egui::Panel::bottom("timeline").show(ui, |ui| self.timeline.ui(ui, p));
+            let joint = self.hovered.or(self.selected);
+            egui::Panel::bottom("plot")
+                .resizable(true)
+                .default_size(190.0)
+                .show(ui, |ui| {
+                    plot::error_plot(ui, p, &self.mean_series, joint, self.timeline.index);
+                });
+        }
+        let central = egui::CentralPanel::no_frame().show(ui, |ui| match &self.playback {
+            Some(p) => {
+                let index = self.timeline.index;
+                let input = self.view.ui(ui, p, index, self.selected.or(self.hovered));
+                self.hovered = input.hovered_joint;
+                if let Some(clicked) = input.clicked {
+                    self.selected = clicked;
+                }
+            }
+            None => {
+                ui.centered_and_justified(|ui| {
+                    ui.label(if self.worker.is_simulating() {
+                        "Simulating…"
+                    } else {
+                        "No simulation yet."
+                    });
+                });
+            }
+        });
+        // Banners float over the top of the 3D view, so they never move the controls.
+        if !self.messages.is_empty() {
+            let top_left = central.response.rect.left_top() + egui::vec2(8.0, 8.0);
+            egui::Area::new(egui::Id::unique("viewer messages"))
+                .fixed_pos(top_left)
+                .order(egui::Order::Foreground)
+                .show(&ctx, |ui| {
+                    ui.set_max_width(central.response.rect.width() - 16.0);
+                    self.messages.ui(ui);
+                });
+        }
+        self.resimulate_if_changed();
+        self.handle_screenshot(&ctx);
+    }
+}

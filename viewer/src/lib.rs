@@ -1,0 +1,21 @@
+#![warn(missing_docs)]
+//! Rendering and UI core of the mocapsim desktop viewer.
+//!
+//! The viewer shows a simulated run ([`playback::Playback`]) next to the motion
+//! capture it replays, and drives a simulator through the [`backend::Backend`] trait.
+
+pub mod app;
+pub mod backend;
+pub mod camera;
+pub mod pick;
+pub mod playback;
+pub mod render;
+pub mod settings;
+pub mod worker;
+
+pub use app::{ScreenshotRequest, ViewerOptions, run_viewer, run_viewer_with};
+pub use backend::Backend;
+pub use camera::OrbitCamera;
+pub use playback::{BodyShape, Playback};
+pub use render::{RenderError, SceneFrame, SceneRenderer, render_stills};
+pub use settings::Settings;

@@ -1,0 +1,204 @@
+//! TEST DOUBLE, not a simulator: a swinging chain of capsules with a known motion.
+//!
+//! Used by the integration tests and the demo example only. The "mocap" is an
+//! analytic pendulum chain hanging from a fixed point; the "simulated" chain
+//! follows it with a lag that shrinks as `kf` grows, so changing settings
+//! visibly changes the bodies and the error plot. `kf > DIVERGE_KF` reports a
+//! diverged run.
+#![allow(dead_code)]
+
+use std::f32::consts::TAU;
+use std::path::Path;
+use std::time::Duration;
+
+use glam::Vec3;
+use mocapsim_viewer::backend::Backend;
+use mocapsim_viewer::playback::{BodyShape, Playback};
+use mocapsim_viewer::settings::{JointSettings, Model, Settings};
+
+/// Number of links in the chain.
+pub const LINKS: usize = 4;
+/// Length of each link, metres.
+pub const LINK_LENGTH: f32 = 0.4;
+/// Where the chain hangs from.
+pub const PIVOT: Vec3 = Vec3::new(0.0, 2.0, 0.0);
+/// `kf` above this makes the run "diverge" half way.
+pub const DIVERGE_KF: f64 = 50.0;
+
+/// The swinging-chain test double.
+pub struct ChainBackend {
+    /// Frames per run.
+    pub frames: usize,
+    /// Sleep per simulated frame, to make progress visible in the demo.
+    pub frame_delay: Duration,
+}
+
+impl Default for ChainBackend {
+    fn default() -> ChainBackend {
+        ChainBackend {
+            frames: 120,
+            frame_delay: Duration::ZERO,
+        }
+    }
+}
+
+/// Joint names: the pivot, then the end of each link.
+pub fn joint_names() -> Vec<String> {
+    std::iter::once("pivot".to_string())
+        .chain((1..=LINKS).map(|i| format!("link{i}")))
+        .collect()
+}
+
+/// Settings with one entry per chain joint.
+pub fn default_settings() -> Settings {
+    Settings {
+        model: Model::Skeleton,
+        controller: "paper".into(),
+        kf: 3.0,
+        kvc: 1.0,
+        order: 5,
+        joints: joint_names().into_iter().map(JointSettings::new).collect(),
+    }
+}
+
+/// Swing angle of link `k` at time `t` (seconds).
+fn angle(k: usize, t: f32) -> f32 {
+    0.6 * (TAU * 0.5 * t - 0.5 * k as f32).sin()
+}
+
+/// Joint positions of the chain when link `k` is at angle `angles[k]`.
+fn chain(angles: &[f32], t: f32) -> Vec<Vec3> {
+    // The swing plane turns slowly around Y so the motion is 3D.
+    let plane = Vec3::new((0.3 * t).cos(), 0.0, (0.3 * t).sin());
+    let mut points = vec![PIVOT];
+    let mut p = PIVOT;
+    for &a in angles {
+        p += (plane * a.sin() - Vec3::Y * a.cos()) * LINK_LENGTH;
+        points.push(p);
+    }
+    points
+}
+
+impl ChainBackend {
+    /// The run for `s`, calling `progress` per frame.
+    pub fn run(&self, s: &Settings, progress: &dyn Fn(f32)) -> Playback {
+        let frame_time = 1.0 / 30.0;
+        let lag = (0.8 / s.kf.max(0.1)) as f32;
+        let mut ghost = Vec::new();
+        let mut bodies = Vec::new();
+        let mut sq_error = Vec::new();
+        for f in 0..self.frames {
+            let t = f as f32 * frame_time as f32;
+            let mocap: Vec<f32> = (0..LINKS).map(|k| angle(k, t)).collect();
+            let sim: Vec<f32> = (0..LINKS)
+                .map(|k| {
+                    let joint = s.joints.get(k + 1);
+                    if joint.is_some_and(|j| j.locked) {
+                        0.0
+                    } else if joint.is_some_and(|j| !j.controlled) {
+                        0.5 * angle(k, t - 3.0 * lag)
+                    } else {
+                        angle(k, t - lag)
+                    }
+                })
+                .collect();
+            let g = chain(&mocap, t);
+            let b = chain(&sim, t);
+            let mut shapes: Vec<BodyShape> = b
+                .windows(2)
+                .map(|w| BodyShape::Capsule {
+                    a: w[0],
+                    b: w[1],
+                    radius: 0.05,
+                })
+                .collect();
+            shapes.push(BodyShape::Sphere {
+                center: b[LINKS],
+                radius: 0.09,
+            });
+            sq_error.push(g.iter().zip(&b).map(|(x, y)| x.distance_squared(*y)).collect());
+            ghost.push(g);
+            bodies.push(shapes);
+            progress((f + 1) as f32 / self.frames as f32);
+            if !self.frame_delay.is_zero() {
+                std::thread::sleep(self.frame_delay);
+            }
+        }
+        Playback {
+            frame_time,
+            first_frame: 1,
+            joint_names: joint_names(),
+            bones: (0..LINKS).map(|k| (k, k + 1)).collect(),
+            ghost,
+            bodies,
+            body_joint: (1..=LINKS).chain([LINKS]).collect(),
+            sq_error,
+            diverged_at: (s.kf > DIVERGE_KF).then_some(self.frames / 2),
+            floor_height: Some(0.0),
+        }
+    }
+}
+
+impl Backend for ChainBackend {
+    fn simulate(&self, s: &Settings, progress: &dyn Fn(f32)) -> Result<Playback, String> {
+        Ok(self.run(s, progress))
+    }
+
+    fn export_bvh(&self, s: &Settings, path: &Path) -> Result<(), String> {
+        let p = self.run(s, &|_| {});
+        let mut text = String::from(
+            "HIERARCHY\nROOT pivot\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xposition Yposition Zposition\n}\nMOTION\n",
+        );
+        text.push_str(&format!(
+            "Frames: {}\nFrame Time: {}\n",
+            p.num_frames(),
+            p.frame_time
+        ));
+        for frame in &p.ghost {
+            let root = frame.first().copied().unwrap_or_default();
+            text.push_str(&format!("{} {} {}\n", root.x, root.y, root.z));
+        }
+        std::fs::write(path, text).map_err(|e| e.to_string())
+    }
+
+    fn metrics_json(&self, s: &Settings) -> Result<String, String> {
+        let p = self.run(s, &|_| {});
+        let n = p.num_frames().max(1) as f32;
+        let mean = (0..p.num_frames())
+            .filter_map(|i| p.mean_sq_error(i))
+            .sum::<f32>()
+            / n;
+        Ok(format!(
+            "{{\"frames\": {}, \"mean_sq_error\": {mean}}}",
+            p.num_frames()
+        ))
+    }
+
+    fn load_scenario(&self, path: &Path) -> Result<Settings, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+        let mut s = default_settings();
+        for line in text.lines().filter(|l| !l.trim().is_empty()) {
+            let (key, value) = line.split_once('=').ok_or_else(|| format!("bad line {line:?}"))?;
+            let (key, value) = (key.trim(), value.trim());
+            let num = || value.parse::<f64>().map_err(|e| format!("{key}: {e}"));
+            match key {
+                "model" => s.model = Model::from_name(value)?,
+                "controller" => s.controller = value.to_string(),
+                "kf" => s.kf = num()?,
+                "kvc" => s.kvc = num()?,
+                "order" => s.order = value.parse().map_err(|e| format!("order: {e}"))?,
+                _ => return Err(format!("unknown key {key:?}")),
+            }
+        }
+        s.validate()?;
+        Ok(s)
+    }
+
+    fn save_scenario(&self, s: &Settings, path: &Path) -> Result<(), String> {
+        let text = format!(
+            "model = {}\ncontroller = {}\nkf = {}\nkvc = {}\norder = {}\n",
+            s.model, s.controller, s.kf, s.kvc, s.order
+        );
+        std::fs::write(path, text).map_err(|e| e.to_string())
+    }
+}

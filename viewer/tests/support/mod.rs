@@ -1,0 +1,2 @@
+//! Shared test support code.
+pub mod chain_backend;
