@@ -8,8 +8,7 @@ use super::CliError;
 use mocapsim::bvh::CaptureOptions;
 use mocapsim::output::{write_bytes, write_file, Overwrite};
 use mocapsim::plot::{LinePlot, Series};
-use mocapsim::sim::{run, Metrics, PreparedCapture, Record, RunInfo, RunOutput, SimConfig};
-use serde::Serialize;
+use mocapsim::sim::{run, MetricsDoc, PreparedCapture, Record, RunOutput, SimConfig};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -41,15 +40,6 @@ pub struct SimulateArgs {
     /// Print the metrics JSON instead of the table.
     #[arg(long)]
     pub json: bool,
-}
-
-/// The metrics JSON document: the metrics at the top level, then what the run was.
-#[derive(Serialize)]
-pub struct MetricsDoc<'a> {
-    #[serde(flatten)]
-    pub metrics: &'a Metrics,
-    pub file: String,
-    pub run: &'a RunInfo,
 }
 
 /// Loads, prepares and simulates a capture for a configuration; returns the output and the
@@ -175,13 +165,13 @@ pub fn run_simulate(args: SimulateArgs) -> Result<(), CliError> {
         let frames = out.frames.iter().zip(&rows).map(|(&f, p)| (f, f as f64 * prepared.frame_time, p.as_slice()));
         write_file(path, overwrite, &inputs, |w| write_positions_csv(w, &prepared.names, frames))?;
     }
-    let doc = MetricsDoc { metrics: &out.metrics, file: file.display().to_string(), run: &out.info };
+    let doc = MetricsDoc::new(&out, file.display().to_string());
     if let Some(path) = &args.metrics {
-        let text = serde_json::to_string_pretty(&doc).map_err(|e| CliError::Failed(e.to_string()))?;
+        let text = doc.to_json_pretty().map_err(|e| CliError::Failed(e.to_string()))?;
         write_bytes(path, overwrite, &inputs, format!("{text}\n").as_bytes())?;
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&doc).map_err(|e| CliError::Failed(e.to_string()))?);
+        println!("{}", doc.to_json_pretty().map_err(|e| CliError::Failed(e.to_string()))?);
     } else {
         print_table(&out, &file);
     }
