@@ -13,6 +13,7 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use chain_backend::{ChainBackend, default_settings};
+use mocapsim_output::Overwrite;
 use mocapsim_viewer::{ScreenshotRequest, ViewerOptions, run_viewer_with};
 
 const USAGE: &str = "usage: demo [--screenshot-after SECS --screenshot-out PATH]";
@@ -39,10 +40,15 @@ fn parse_args() -> Result<Option<ScreenshotRequest>, String> {
     }
     match (after, out) {
         (None, None) => Ok(None),
-        (Some(after), Some(path)) => Ok(Some(ScreenshotRequest { after, path })),
+        (Some(after), Some(path)) => Ok(Some(ScreenshotRequest {
+            after,
+            path,
+            overwrite: Overwrite::Allow,
+        })),
         (None, Some(path)) => Ok(Some(ScreenshotRequest {
             after: Duration::from_secs(3),
             path,
+            overwrite: Overwrite::Allow,
         })),
         (Some(_), None) => Err(format!("--screenshot-after needs --screenshot-out\n{USAGE}")),
     }

@@ -14,8 +14,7 @@ pub mod settings;
 pub mod worker;
 
 pub use app::{ScreenshotRequest, ViewerOptions, run_viewer, run_viewer_with};
-pub use backend::Backend;
+pub use backend::{Backend, CaptureInfo};
 pub use camera::OrbitCamera;
 pub use playback::{BodyShape, Playback};
 pub use render::{RenderError, SceneFrame, SceneRenderer, render_stills};
-pub use settings::Settings;

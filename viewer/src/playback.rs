@@ -24,7 +24,7 @@ pub struct Playback {
     pub body_joint: Vec<usize>,
     /// `[frame][joint]` squared position error (BVH units²).
     pub sq_error: Vec<Vec<f32>>,
-    /// Index of the frame where the run diverged, if it did.
+    /// Index of the last frame before the run diverged (the run stops there), if it did.
     pub diverged_at: Option<usize>,
     /// Ground plane height (Y); `None` = no ground.
     pub floor_height: Option<f32>,
@@ -77,6 +77,12 @@ impl Playback {
     /// Frame number as written in the BVH file for frame `index`.
     pub fn frame_number(&self, index: usize) -> usize {
         self.first_frame + index
+    }
+
+    /// Index of file frame `frame`, if the playback has it.
+    pub fn index_of_frame(&self, frame: usize) -> Option<usize> {
+        let index = frame.checked_sub(self.first_frame)?;
+        (index < self.num_frames()).then_some(index)
     }
 
     /// Mean squared error over joints at frame `index` (`None` if absent or no joints).
@@ -185,6 +191,9 @@ mod tests {
         assert_eq!(p.validate(), Ok(()));
         assert_eq!(p.num_frames(), 3);
         assert_eq!(p.frame_number(2), 12);
+        assert_eq!(p.index_of_frame(12), Some(2));
+        assert_eq!(p.index_of_frame(9), None);
+        assert_eq!(p.index_of_frame(13), None);
         assert_eq!(p.mean_sq_error(0), Some(2.0));
         assert_eq!(p.joint_sq_error(1, 1), Some(3.0));
         assert_eq!(p.joint_sq_error(5, 1), None);

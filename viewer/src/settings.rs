@@ -1,142 +1,138 @@
-//! Simulation settings edited in the side panel and passed to the backend.
+//! The simulation settings the side panel edits: a [`SimConfig`], read and written per joint.
+//!
+//! A [`SimConfig`] keeps per-joint settings as name lists (`uncontrolled`, `locked`), a map
+//! (`masses`) and velocity-scale entries (`scale`). The panel shows them as one row per joint;
+//! these functions translate between the two, touching only what the user changed, so a
+//! configuration loaded from a scenario file keeps everything the panel does not show.
 
-use std::fmt;
+use mocapsim_sim::{BodyModel, ControllerKind, KvScale, ORDERS, SimConfig};
 
-/// Which physical model the simulator builds from the skeleton.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub enum Model {
-    /// Every body is simulated on its own.
-    #[default]
-    Independent,
-    /// Bodies are joined into an articulated skeleton.
-    Skeleton,
-    /// Bodies joined by explicit constraints.
-    Constrained,
+/// Body models, in the order the panel lists them.
+pub const MODELS: [BodyModel; 3] = [BodyModel::Independent, BodyModel::Skeleton, BodyModel::Constrained];
+
+/// Controllers, in the order the panel lists them.
+pub const CONTROLLERS: [ControllerKind; 2] = [ControllerKind::Pd, ControllerKind::Paper];
+
+/// Mass of a body the configuration does not name (see [`SimConfig::masses`]), kg.
+pub const DEFAULT_MASS: f64 = 1.0;
+
+/// Velocity scale of a joint without a whole-capture [`KvScale`] entry.
+pub const DEFAULT_KV: f64 = 1.0;
+
+/// All allowed central-difference orders, for a picker.
+pub fn allowed_orders() -> impl Iterator<Item = usize> {
+    ORDERS.step_by(2)
 }
 
-impl Model {
-    /// All models, in the order shown in the UI.
-    pub const ALL: [Model; 3] = [Model::Independent, Model::Skeleton, Model::Constrained];
-
-    /// Lower-case name as used on command lines and in scenario files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Model::Independent => "independent",
-            Model::Skeleton => "skeleton",
-            Model::Constrained => "constrained",
-        }
-    }
-
-    /// Parses a name produced by [`Model::name`].
-    pub fn from_name(name: &str) -> Result<Model, String> {
-        Model::ALL
-            .into_iter()
-            .find(|m| m.name() == name)
-            .ok_or_else(|| format!("unknown model {name:?}; expected independent, skeleton or constrained"))
-    }
+/// The whole-capture velocity scale of `joint` (entries limited to frame ranges are not included).
+pub fn kv_scale(config: &SimConfig, joint: &str) -> f64 {
+    config
+        .scale
+        .iter()
+        .filter(|s| s.joint == joint && s.frames.is_none())
+        .map(|s| s.kv)
+        .product()
 }
 
-impl fmt::Display for Model {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
+/// Whether `joint` has velocity scales limited to frame ranges (the panel shows but does not edit them).
+pub fn has_ranged_scale(config: &SimConfig, joint: &str) -> bool {
+    config.scale.iter().any(|s| s.joint == joint && s.frames.is_some())
 }
 
-/// Per-joint settings.
-#[derive(Clone, Debug, PartialEq)]
-pub struct JointSettings {
-    /// Joint name (as in the BVH file).
-    pub name: String,
-    /// Multiplier on the velocity gain for this joint.
-    pub kv_scale: f64,
-    /// Whether the controller drives this joint.
-    pub controlled: bool,
-    /// Whether the joint is locked rigid.
-    pub locked: bool,
-    /// Mass of the body attached to this joint, kg.
-    pub mass: f64,
-}
-
-impl JointSettings {
-    /// Defaults for a joint called `name`: controlled, unlocked, unit scale and mass.
-    pub fn new(name: impl Into<String>) -> JointSettings {
-        JointSettings {
-            name: name.into(),
-            kv_scale: 1.0,
-            controlled: true,
-            locked: false,
-            mass: 1.0,
-        }
-    }
-}
-
-/// Everything that defines one simulation run.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Settings {
-    /// Physical model.
-    pub model: Model,
-    /// Controller name, e.g. `"paper"` or the backend's default.
-    pub controller: String,
-    /// Force (position) gain.
-    pub kf: f64,
-    /// Velocity gain.
-    pub kvc: f64,
-    /// Filter order: odd, 3..=19.
-    pub order: u32,
-    /// Per-joint settings.
-    pub joints: Vec<JointSettings>,
-}
-
-/// Smallest allowed [`Settings::order`].
-pub const MIN_ORDER: u32 = 3;
-/// Largest allowed [`Settings::order`].
-pub const MAX_ORDER: u32 = 19;
-
-impl Default for Settings {
-    fn default() -> Settings {
-        Settings {
-            model: Model::default(),
-            controller: "default".into(),
-            kf: 1.0,
-            kvc: 1.0,
-            order: 5,
-            joints: Vec::new(),
-        }
-    }
-}
-
-impl Settings {
-    /// Checks the ranges the UI cannot enforce by itself.
-    pub fn validate(&self) -> Result<(), String> {
-        if !(MIN_ORDER..=MAX_ORDER).contains(&self.order) || self.order.is_multiple_of(2) {
-            return Err(format!(
-                "order must be odd and in {MIN_ORDER}..={MAX_ORDER}, got {}",
-                self.order
-            ));
-        }
-        if self.controller.trim().is_empty() {
-            return Err("controller name is empty".into());
-        }
-        for (what, v) in [("kf", self.kf), ("kvc", self.kvc)] {
-            if !v.is_finite() || v < 0.0 {
-                return Err(format!("{what} must be a finite number >= 0, got {v}"));
+/// Sets the whole-capture velocity scale of `joint`: replaces its whole-capture entries with one
+/// (none at all for [`DEFAULT_KV`]), keeping ranged entries and the order of the others.
+pub fn set_kv_scale(config: &mut SimConfig, joint: &str, kv: f64) {
+    let first = config.scale.iter().position(|s| s.joint == joint && s.frames.is_none());
+    let entry = KvScale { joint: joint.to_string(), kv, frames: None };
+    let mut kept = Vec::with_capacity(config.scale.len() + 1);
+    for (i, s) in config.scale.drain(..).enumerate() {
+        if s.joint == joint && s.frames.is_none() {
+            if Some(i) == first && kv != DEFAULT_KV {
+                kept.push(entry.clone());
             }
+        } else {
+            kept.push(s);
         }
-        for j in &self.joints {
-            if !j.kv_scale.is_finite() || j.kv_scale < 0.0 {
-                return Err(format!("joint {}: kv scale must be >= 0", j.name));
-            }
-            if !j.mass.is_finite() || j.mass <= 0.0 {
-                return Err(format!("joint {}: mass must be > 0", j.name));
-            }
-        }
-        Ok(())
     }
+    if first.is_none() && kv != DEFAULT_KV {
+        kept.push(entry);
+    }
+    config.scale = kept;
+}
 
-    /// All allowed orders, for a picker.
-    pub fn allowed_orders() -> impl Iterator<Item = u32> {
-        (MIN_ORDER..=MAX_ORDER).step_by(2)
+/// Whether the controller drives `joint`'s body.
+pub fn is_controlled(config: &SimConfig, joint: &str) -> bool {
+    !config.uncontrolled.iter().any(|j| j == joint)
+}
+
+/// Adds `joint` to or removes it from [`SimConfig::uncontrolled`].
+pub fn set_controlled(config: &mut SimConfig, joint: &str, controlled: bool) {
+    set_listed(&mut config.uncontrolled, joint, !controlled);
+}
+
+/// Whether the bodies meeting at `joint` are welded.
+pub fn is_locked(config: &SimConfig, joint: &str) -> bool {
+    config.locked.iter().any(|j| j == joint)
+}
+
+/// Adds `joint` to or removes it from [`SimConfig::locked`].
+pub fn set_locked(config: &mut SimConfig, joint: &str, locked: bool) {
+    set_listed(&mut config.locked, joint, locked);
+}
+
+/// Mass of `joint`'s body, kg.
+pub fn mass(config: &SimConfig, joint: &str) -> f64 {
+    config.masses.get(joint).copied().unwrap_or(DEFAULT_MASS)
+}
+
+/// Sets the mass of `joint`'s body; [`DEFAULT_MASS`] removes the entry.
+pub fn set_mass(config: &mut SimConfig, joint: &str, mass: f64) {
+    if mass == DEFAULT_MASS {
+        config.masses.remove(joint);
+    } else {
+        config.masses.insert(joint.to_string(), mass);
     }
+}
+
+fn set_listed(list: &mut Vec<String>, joint: &str, listed: bool) {
+    let present = list.iter().any(|j| j == joint);
+    if listed && !present {
+        list.push(joint.to_string());
+    } else if !listed && present {
+        list.retain(|j| j != joint);
+    }
+}
+
+/// The checks that need no capture, so the panel can flag a bad value before a run is started.
+/// Everything else (joint names, frame ranges…) is checked by the simulator itself.
+pub fn check(config: &SimConfig) -> Result<(), String> {
+    if let Some(order) = config.order
+        && (!ORDERS.contains(&order) || order.is_multiple_of(2))
+    {
+        return Err(format!(
+            "order must be odd and in {}..={}, got {order}",
+            ORDERS.start(),
+            ORDERS.end()
+        ));
+    }
+    for (key, value) in [("kf", config.kf), ("kvc", config.kvc), ("kp", config.kp)] {
+        if let Some(v) = value
+            && !(v.is_finite() && v >= 0.0)
+        {
+            return Err(format!("{key} must be a finite number >= 0, got {v}"));
+        }
+    }
+    for (joint, &m) in &config.masses {
+        if !(m.is_finite() && m > 0.0) {
+            return Err(format!("masses.{joint} must be > 0, got {m}"));
+        }
+    }
+    for s in &config.scale {
+        if !(s.kv.is_finite() && s.kv >= 0.0) {
+            return Err(format!("scale for {}: kv must be a finite number >= 0, got {}", s.joint, s.kv));
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -145,32 +141,73 @@ mod tests {
 
     #[test]
     fn order_must_be_odd_and_in_range() {
-        let mut s = Settings::default();
-        assert_eq!(s.validate(), Ok(()));
+        let mut c = SimConfig::default();
+        assert_eq!(check(&c), Ok(()));
         for bad in [1, 2, 4, 18, 21] {
-            s.order = bad;
-            assert!(s.validate().is_err(), "order {bad} accepted");
+            c.order = Some(bad);
+            assert!(check(&c).is_err(), "order {bad} accepted");
         }
-        let allowed: Vec<u32> = Settings::allowed_orders().collect();
-        assert_eq!(allowed.first(), Some(&3));
-        assert_eq!(allowed.last(), Some(&19));
-        assert_eq!(allowed.len(), 9);
+        c.order = Some(7);
+        assert_eq!(check(&c), Ok(()));
+        let allowed: Vec<usize> = allowed_orders().collect();
+        assert_eq!(allowed, vec![3, 5, 7, 9, 11, 13, 15, 17, 19]);
     }
 
     #[test]
-    fn joint_values_are_checked() {
-        let mut s = Settings::default();
-        s.joints.push(JointSettings::new("hip"));
-        assert_eq!(s.validate(), Ok(()));
-        s.joints[0].mass = 0.0;
-        assert!(s.validate().unwrap_err().contains("hip"));
+    fn bad_numbers_are_reported_by_key() {
+        let mut c = SimConfig { kf: Some(f64::NAN), ..SimConfig::default() };
+        assert!(check(&c).unwrap_err().contains("kf"));
+        c.kf = None;
+        set_mass(&mut c, "Hips", 0.0);
+        assert!(check(&c).unwrap_err().contains("masses.Hips"));
+        set_mass(&mut c, "Hips", 2.0);
+        set_kv_scale(&mut c, "Head", -1.0);
+        assert!(check(&c).unwrap_err().contains("Head"));
     }
 
     #[test]
-    fn model_names_round_trip() {
-        for m in Model::ALL {
-            assert_eq!(Model::from_name(m.name()), Ok(m));
+    fn kv_scale_edits_only_the_whole_capture_entry() {
+        let mut c = SimConfig::default();
+        c.scale.push(KvScale { joint: "LeftFoot".into(), kv: 1.5, frames: Some([10, 20]) });
+        assert_eq!(kv_scale(&c, "LeftFoot"), 1.0);
+        assert!(has_ranged_scale(&c, "LeftFoot"));
+        set_kv_scale(&mut c, "LeftFoot", 0.8);
+        assert_eq!(kv_scale(&c, "LeftFoot"), 0.8);
+        assert_eq!(c.scale.len(), 2, "ranged entry kept: {:?}", c.scale);
+        set_kv_scale(&mut c, "LeftFoot", 0.5);
+        assert_eq!(c.scale.len(), 2);
+        assert_eq!(kv_scale(&c, "LeftFoot"), 0.5);
+        set_kv_scale(&mut c, "LeftFoot", DEFAULT_KV);
+        assert_eq!(c.scale, vec![KvScale { joint: "LeftFoot".into(), kv: 1.5, frames: Some([10, 20]) }]);
+    }
+
+    #[test]
+    fn duplicate_whole_capture_entries_collapse_to_one() {
+        let mut c = SimConfig::default();
+        for kv in [2.0, 3.0] {
+            c.scale.push(KvScale { joint: "Head".into(), kv, frames: None });
         }
-        assert!(Model::from_name("ragdoll").is_err());
+        assert_eq!(kv_scale(&c, "Head"), 6.0, "the simulator multiplies them");
+        set_kv_scale(&mut c, "Head", 4.0);
+        assert_eq!(c.scale, vec![KvScale { joint: "Head".into(), kv: 4.0, frames: None }]);
+    }
+
+    #[test]
+    fn switches_and_masses_round_trip() {
+        let mut c = SimConfig::default();
+        assert!(is_controlled(&c, "Head") && !is_locked(&c, "Head"));
+        set_controlled(&mut c, "Head", false);
+        set_controlled(&mut c, "Head", false);
+        assert_eq!(c.uncontrolled, vec!["Head".to_string()]);
+        set_locked(&mut c, "Neck", true);
+        assert!(is_locked(&c, "Neck"));
+        set_controlled(&mut c, "Head", true);
+        set_locked(&mut c, "Neck", false);
+        assert!(c.uncontrolled.is_empty() && c.locked.is_empty());
+        set_mass(&mut c, "Hips", 12.5);
+        assert_eq!(mass(&c, "Hips"), 12.5);
+        assert_eq!(mass(&c, "Head"), DEFAULT_MASS);
+        set_mass(&mut c, "Hips", DEFAULT_MASS);
+        assert!(c.masses.is_empty());
     }
 }

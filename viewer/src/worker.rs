@@ -4,13 +4,16 @@
 //! as "pending" (only the newest is kept) and started when the current one ends.
 //! Other tasks (exports, scenario files, stills) each get their own thread.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, Sender, channel};
 
+use mocapsim_output::{Overwrite, write_bytes};
+use mocapsim_sim::SimConfig;
+
 use crate::backend::Backend;
 use crate::playback::Playback;
-use crate::settings::Settings;
+use crate::settings;
 
 /// Called from worker threads whenever there is something new (e.g. to repaint the UI).
 pub type Notify = Arc<dyn Fn() + Send + Sync>;
@@ -18,13 +21,13 @@ pub type Notify = Arc<dyn Fn() + Send + Sync>;
 /// A one-off background task.
 pub enum Task {
     /// Write the simulated motion as BVH.
-    ExportBvh(Settings, PathBuf),
+    ExportBvh(SimConfig, PathBuf),
     /// Write the metrics JSON to a file.
-    ExportMetrics(Settings, PathBuf),
+    ExportMetrics(SimConfig, PathBuf),
     /// Read settings from a scenario file.
     LoadScenario(PathBuf),
     /// Write settings to a scenario file.
-    SaveScenario(Settings, PathBuf),
+    SaveScenario(SimConfig, PathBuf),
     /// Any other blocking job (e.g. rendering a still); returns a message for the user.
     Custom(String, Box<dyn FnOnce() -> Result<String, String> + Send>),
 }
@@ -36,13 +39,13 @@ pub enum Event {
     Progress(f32),
     /// A simulation finished; `settings` are the ones it ran with.
     Simulated {
-        /// Settings the run used.
-        settings: Settings,
+        /// SimConfig the run used.
+        settings: SimConfig,
         /// The run, or the backend's error.
         result: Result<Playback, String>,
     },
     /// A scenario file was read.
-    ScenarioLoaded(Result<Settings, String>),
+    ScenarioLoaded(Result<SimConfig, String>),
     /// A task finished: a message for the user, or an error.
     TaskDone(Result<String, String>),
 }
@@ -54,7 +57,7 @@ pub struct Worker {
     tx: Sender<Event>,
     rx: Receiver<Event>,
     simulating: bool,
-    pending: Option<Settings>,
+    pending: Option<SimConfig>,
     progress: f32,
     tasks_running: usize,
 }
@@ -76,7 +79,7 @@ impl Worker {
     }
 
     /// Asks for a simulation with `settings`; replaces any request still waiting.
-    pub fn simulate(&mut self, settings: Settings) {
+    pub fn simulate(&mut self, settings: SimConfig) {
         if self.simulating {
             self.pending = Some(settings);
         } else {
@@ -138,7 +141,7 @@ impl Worker {
         events
     }
 
-    fn start_simulation(&mut self, settings: Settings) {
+    fn start_simulation(&mut self, settings: SimConfig) {
         self.simulating = true;
         self.progress = 0.0;
         let backend = Arc::clone(&self.backend);
@@ -149,7 +152,7 @@ impl Worker {
                 let _ = tx.send(Event::Progress(p.clamp(0.0, 1.0)));
                 notify();
             };
-            let result = match settings.validate() {
+            let result = match settings::check(&settings) {
                 Ok(()) => backend.simulate(&settings, &progress).and_then(|p| {
                     p.validate()
                         .map(|()| p)
@@ -165,6 +168,8 @@ impl Worker {
 
 fn run_task(backend: &dyn Backend, task: Task) -> Event {
     let done = |r: Result<String, String>| Event::TaskDone(r);
+    let source = backend.capture_info().source;
+    let inputs: Vec<&Path> = source.iter().map(PathBuf::as_path).collect();
     match task {
         Task::ExportBvh(s, path) => done(
             backend
@@ -175,7 +180,7 @@ fn run_task(backend: &dyn Backend, task: Task) -> Event {
         Task::ExportMetrics(s, path) => done(
             backend
                 .metrics_json(&s)
-                .and_then(|json| write_atomic(&path, json.as_bytes()))
+                .and_then(|json| write_bytes(&path, Overwrite::Allow, &inputs, json.as_bytes()).map_err(|e| e.to_string()))
                 .map(|()| format!("Wrote metrics to {}", path.display()))
                 .map_err(|e| format!("metrics export to {} failed: {e}", path.display())),
         ),
@@ -194,24 +199,10 @@ fn run_task(backend: &dyn Backend, task: Task) -> Event {
     }
 }
 
-/// Writes `bytes` to a temporary file next to `path`, then renames it into place.
-pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> Result<(), String> {
-    let name = path
-        .file_name()
-        .ok_or("the path has no file name")?
-        .to_string_lossy();
-    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    let result = std::fs::write(&tmp, bytes).and_then(|()| std::fs::rename(&tmp, path));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.map_err(|e| e.to_string())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::path::Path;
+    use crate::backend::CaptureInfo;
     use std::sync::Mutex;
     use std::time::{Duration, Instant};
 
@@ -221,11 +212,15 @@ mod tests {
     }
 
     impl Backend for Recorder {
-        fn simulate(&self, s: &Settings, progress: &dyn Fn(f32)) -> Result<Playback, String> {
+        fn capture_info(&self) -> CaptureInfo {
+            CaptureInfo::default()
+        }
+        fn simulate(&self, s: &SimConfig, progress: &dyn Fn(f32)) -> Result<Playback, String> {
             progress(0.5);
             std::thread::sleep(Duration::from_millis(50));
-            self.runs.lock().map_err(|e| e.to_string())?.push(s.kf);
-            if s.kf > 100.0 {
+            let kf = s.kf.unwrap_or(1.0);
+            self.runs.lock().map_err(|e| e.to_string())?.push(kf);
+            if kf > 100.0 {
                 return Err("exploded".into());
             }
             Ok(Playback {
@@ -236,16 +231,16 @@ mod tests {
                 ..Default::default()
             })
         }
-        fn export_bvh(&self, _: &Settings, _: &Path) -> Result<(), String> {
+        fn export_bvh(&self, _: &SimConfig, _: &Path) -> Result<(), String> {
             Err("no BVH here".into())
         }
-        fn metrics_json(&self, _: &Settings) -> Result<String, String> {
+        fn metrics_json(&self, _: &SimConfig) -> Result<String, String> {
             Ok("{\"ok\":true}".into())
         }
-        fn load_scenario(&self, _: &Path) -> Result<Settings, String> {
-            Ok(Settings::default())
+        fn load_scenario(&self, _: &Path) -> Result<SimConfig, String> {
+            Ok(SimConfig::default())
         }
-        fn save_scenario(&self, _: &Settings, _: &Path) -> Result<(), String> {
+        fn save_scenario(&self, _: &SimConfig, _: &Path) -> Result<(), String> {
             Ok(())
         }
     }
@@ -265,10 +260,10 @@ mod tests {
         panic!("timed out; got {all:?}");
     }
 
-    fn with_kf(kf: f64) -> Settings {
-        Settings {
-            kf,
-            ..Settings::default()
+    fn with_kf(kf: f64) -> SimConfig {
+        SimConfig {
+            kf: Some(kf),
+            ..SimConfig::default()
         }
     }
 
@@ -287,7 +282,7 @@ mod tests {
             for e in wait_for(&mut worker, |e| matches!(e, Event::Simulated { .. })) {
                 if let Event::Simulated { settings, result } = e {
                     assert!(result.is_ok());
-                    finished.push(settings.kf);
+                    finished.push(settings.kf.unwrap_or(1.0));
                 }
             }
         }
@@ -315,9 +310,9 @@ mod tests {
                 .any(|e| matches!(e, Event::Simulated { result: Err(m), .. } if m == "exploded"))
         );
 
-        worker.simulate(Settings {
-            order: 4,
-            ..Settings::default()
+        worker.simulate(SimConfig {
+            order: Some(4),
+            ..SimConfig::default()
         });
         let events = wait_for(&mut worker, |e| matches!(e, Event::Simulated { .. }));
         assert!(
@@ -326,7 +321,7 @@ mod tests {
                 .any(|e| matches!(e, Event::Simulated { result: Err(m), .. } if m.contains("order")))
         );
 
-        worker.run_task(Task::ExportBvh(Settings::default(), "x.bvh".into()));
+        worker.run_task(Task::ExportBvh(SimConfig::default(), "x.bvh".into()));
         let events = wait_for(&mut worker, |e| matches!(e, Event::TaskDone(_)));
         assert!(
             events
@@ -340,24 +335,27 @@ mod tests {
     fn bad_playback_from_the_backend_is_an_error() {
         struct Bad;
         impl Backend for Bad {
-            fn simulate(&self, _: &Settings, _: &dyn Fn(f32)) -> Result<Playback, String> {
+            fn capture_info(&self) -> CaptureInfo {
+                CaptureInfo::default()
+            }
+            fn simulate(&self, _: &SimConfig, _: &dyn Fn(f32)) -> Result<Playback, String> {
                 Ok(Playback::default())
             }
-            fn export_bvh(&self, _: &Settings, _: &Path) -> Result<(), String> {
+            fn export_bvh(&self, _: &SimConfig, _: &Path) -> Result<(), String> {
                 Ok(())
             }
-            fn metrics_json(&self, _: &Settings) -> Result<String, String> {
+            fn metrics_json(&self, _: &SimConfig) -> Result<String, String> {
                 Ok(String::new())
             }
-            fn load_scenario(&self, _: &Path) -> Result<Settings, String> {
-                Ok(Settings::default())
+            fn load_scenario(&self, _: &Path) -> Result<SimConfig, String> {
+                Ok(SimConfig::default())
             }
-            fn save_scenario(&self, _: &Settings, _: &Path) -> Result<(), String> {
+            fn save_scenario(&self, _: &SimConfig, _: &Path) -> Result<(), String> {
                 Ok(())
             }
         }
         let mut worker = Worker::new(Arc::new(Bad), Arc::new(|| {}));
-        worker.simulate(Settings::default());
+        worker.simulate(SimConfig::default());
         let events = wait_for(&mut worker, |e| matches!(e, Event::Simulated { .. }));
         assert!(
             events
@@ -368,19 +366,17 @@ mod tests {
 
     #[test]
     fn metrics_are_written_to_the_file() {
-        let dir = std::env::temp_dir().join(format!("mocapsim-viewer-metrics-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).expect("dir");
-        let path = dir.join("m.json");
+        let dir = tempfile::tempdir().expect("temp dir");
+        let path = dir.path().join("m.json");
         let mut worker = Worker::new(
             Arc::new(Recorder {
                 runs: Mutex::new(Vec::new()),
             }),
             Arc::new(|| {}),
         );
-        worker.run_task(Task::ExportMetrics(Settings::default(), path.clone()));
+        worker.run_task(Task::ExportMetrics(SimConfig::default(), path.clone()));
         let events = wait_for(&mut worker, |e| matches!(e, Event::TaskDone(_)));
         assert!(events.iter().any(|e| matches!(e, Event::TaskDone(Ok(_)))));
         assert_eq!(std::fs::read_to_string(&path).expect("read"), "{\"ok\":true}");
-        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -13,7 +13,7 @@ fn chain_playback_is_valid_and_settings_matter() {
     assert_eq!(p.validate(), Ok(()));
     assert_eq!(p.diverged_at, None);
     let mut stiff = s.clone();
-    stiff.kf *= 4.0;
+    stiff.kf = s.kf.map(|kf| kf * 4.0);
     let q = backend.simulate(&stiff, &|_| {}).expect("simulate");
     let err = |p: &mocapsim_viewer::Playback| {
         (0..p.num_frames())
@@ -21,7 +21,7 @@ fn chain_playback_is_valid_and_settings_matter() {
             .sum::<f32>()
     };
     assert!(err(&q) < err(&p), "higher kf should track better");
-    stiff.kf = DIVERGE_KF * 2.0;
+    stiff.kf = Some(DIVERGE_KF * 2.0);
     assert!(
         backend
             .simulate(&stiff, &|_| {})
@@ -32,17 +32,28 @@ fn chain_playback_is_valid_and_settings_matter() {
 }
 
 #[test]
+fn locked_and_uncontrolled_joints_change_the_run() {
+    let backend = ChainBackend::default();
+    let s = default_settings();
+    let p = backend.simulate(&s, &|_| {}).expect("simulate");
+    let mut locked = s.clone();
+    mocapsim_viewer::settings::set_locked(&mut locked, "link2", true);
+    let q = backend.simulate(&locked, &|_| {}).expect("simulate");
+    assert_ne!(p.bodies, q.bodies);
+}
+
+#[test]
 fn scenario_round_trip() {
     let backend = ChainBackend::default();
-    let dir = std::env::temp_dir().join(format!("mocapsim-viewer-scn-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("dir");
-    let path = dir.join("s.toml");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("s.toml");
     let mut s = default_settings();
-    s.kf = 3.5;
-    s.order = 7;
+    s.kf = Some(3.5);
+    s.order = Some(7);
+    mocapsim_viewer::settings::set_mass(&mut s, "link1", 2.5);
     backend.save_scenario(&s, &path).expect("save");
     assert_eq!(backend.load_scenario(&path).expect("load"), s);
-    std::fs::write(&path, "order = 4\n").expect("write");
-    assert!(backend.load_scenario(&path).is_err());
-    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::write(&path, "kff = 4\n").expect("write");
+    let err = backend.load_scenario(&path).expect_err("unknown key accepted");
+    assert!(err.contains("kff"), "{err}");
 }

@@ -225,16 +225,14 @@ fn chain_playback_renders_and_saves_a_png() {
     let Some(img) = stills(&frames, SIZE) else { return };
     assert!(count(&img, is_body) > 100);
     assert!(count(&img, is_ghost) > 50);
-    let dir = std::env::temp_dir().join(format!("mocapsim-viewer-it-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
-    let path = dir.join("chain.png");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("chain.png");
     mocapsim_viewer::render::save_png(&img, &path).expect("save");
     if let Ok(keep) = std::env::var("MOCAPSIM_KEEP_STILL") {
         let _ = std::fs::copy(&path, keep);
     }
     let back = image::open(&path).expect("open").to_rgba8();
     assert_eq!(back, img);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

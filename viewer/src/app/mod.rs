@@ -11,17 +11,17 @@ mod view3d;
 use std::sync::{Arc, Mutex};
 
 use eframe::egui;
+use mocapsim_sim::SimConfig;
 
-use crate::backend::Backend;
+use crate::backend::{Backend, CaptureInfo};
 use crate::playback::Playback;
 use crate::render::{render_stills, save_png};
-use crate::settings::Settings;
+use crate::settings;
 use crate::worker::{Event, Task, Worker};
 use files::{FileAction, FilePaths};
 use messages::Messages;
 use screenshot::Screenshot;
 pub use screenshot::ScreenshotRequest;
-use settings_panel::SettingsPanel;
 use timeline::Timeline;
 use view3d::{View3d, ViewGpu};
 
@@ -35,7 +35,7 @@ pub struct ViewerOptions {
 }
 
 /// Opens the viewer window titled `title` and runs until it is closed.
-pub fn run_viewer(backend: Box<dyn Backend>, initial: Settings, title: String) -> Result<(), String> {
+pub fn run_viewer(backend: Box<dyn Backend>, initial: SimConfig, title: String) -> Result<(), String> {
     run_viewer_with(
         backend,
         initial,
@@ -49,7 +49,7 @@ pub fn run_viewer(backend: Box<dyn Backend>, initial: Settings, title: String) -
 /// Like [`run_viewer`], with extra options (e.g. a screenshot).
 pub fn run_viewer_with(
     backend: Box<dyn Backend>,
-    initial: Settings,
+    initial: SimConfig,
     options: ViewerOptions,
 ) -> Result<(), String> {
     let outcome: Arc<Mutex<Option<Result<(), String>>>> = Arc::new(Mutex::new(None));
@@ -89,17 +89,18 @@ pub fn run_viewer_with(
 /// The viewer's state.
 struct ViewerApp {
     worker: Worker,
+    /// The capture being simulated.
+    info: CaptureInfo,
     /// Settings as edited in the side panel.
-    settings: Settings,
+    settings: SimConfig,
     /// Settings of the last simulation request.
-    requested: Settings,
+    requested: SimConfig,
     playback: Option<Playback>,
     mean_series: Vec<[f64; 2]>,
     timeline: Timeline,
     view: View3d,
     selected: Option<usize>,
     hovered: Option<usize>,
-    settings_panel: SettingsPanel,
     files: FilePaths,
     messages: Messages,
     settings_error: Option<String>,
@@ -111,7 +112,7 @@ impl ViewerApp {
     fn new(
         cc: &eframe::CreationContext<'_>,
         backend: Arc<dyn Backend>,
-        initial: Settings,
+        initial: SimConfig,
         screenshot: Option<ScreenshotRequest>,
         outcome: Arc<Mutex<Option<Result<(), String>>>>,
     ) -> Result<ViewerApp, String> {
@@ -122,9 +123,10 @@ impl ViewerApp {
         let gpu = ViewGpu::new(&render_state.device, render_state.target_format);
         render_state.renderer.write().callback_resources.insert(gpu);
         let ctx = cc.egui_ctx.clone();
+        let info = backend.capture_info();
         let mut worker = Worker::new(backend, Arc::new(move || ctx.request_repaint()));
         let mut messages = Messages::default();
-        let settings_error = initial.validate().err();
+        let settings_error = settings::check(&initial).err();
         match &settings_error {
             None => worker.simulate(initial.clone()),
             Some(e) => messages.error(format!("Initial settings are invalid: {e}")),
@@ -132,6 +134,7 @@ impl ViewerApp {
         let screenshot = screenshot.map(Screenshot::new);
         Ok(ViewerApp {
             worker,
+            info,
             requested: initial.clone(),
             settings: initial,
             playback: None,
@@ -140,7 +143,6 @@ impl ViewerApp {
             view: View3d::default(),
             selected: None,
             hovered: None,
-            settings_panel: SettingsPanel::default(),
             files: FilePaths::default(),
             messages,
             settings_error,
@@ -181,7 +183,7 @@ impl ViewerApp {
     fn set_playback(&mut self, playback: Playback) {
         if let Some(d) = playback.diverged_at {
             self.messages.error(format!(
-                "The simulation diverged at frame {}; frames after it are not meaningful.",
+                "The simulation diverged after frame {}; the run stops there.",
                 playback.frame_number(d)
             ));
         }
@@ -199,7 +201,7 @@ impl ViewerApp {
         if self.settings == self.requested {
             return;
         }
-        match self.settings.validate() {
+        match settings::check(&self.settings) {
             Ok(()) => {
                 self.settings_error = None;
                 self.requested = self.settings.clone();
@@ -239,14 +241,20 @@ impl ViewerApp {
 
     fn side_panel(&mut self, ui: &mut egui::Ui) {
         ui.heading("Simulation");
-        self.settings_panel.ui(ui, &mut self.settings, self.selected);
+        settings_panel::settings_ui(
+            ui,
+            &mut self.settings,
+            &self.info.joint_names,
+            self.info.frame_time,
+            self.selected,
+        );
         if let Some(e) = &self.settings_error {
             ui.colored_label(egui::Color32::from_rgb(255, 90, 80), e);
         }
         if self.worker.is_simulating() {
             ui.add(
                 egui::ProgressBar::new(self.worker.progress())
-                    .show_percentage()
+                    .animate(true)
                     .text("simulating…"),
             );
         }

@@ -7,7 +7,9 @@ use std::time::{Duration, Instant};
 
 use eframe::egui;
 
-use crate::render::save_png;
+use mocapsim_output::Overwrite;
+
+use crate::render::write_png;
 
 /// Take a screenshot of the window after a delay, save it, and close (for scripts and CI).
 #[derive(Clone, Debug)]
@@ -16,6 +18,8 @@ pub struct ScreenshotRequest {
     pub after: Duration,
     /// PNG file to write.
     pub path: PathBuf,
+    /// Whether an existing file at `path` may be replaced.
+    pub overwrite: Overwrite,
 }
 
 /// Longest extra wait for a first playback before the screenshot is taken anyway.
@@ -58,8 +62,9 @@ impl Screenshot {
         }
         match self.rx.try_recv() {
             Ok(image) => Some(
-                color_image_to_rgba(&image)
-                    .and_then(|img| save_png(&img, &self.request.path).map_err(|e| e.to_string())),
+                color_image_to_rgba(&image).and_then(|img| {
+                    write_png(&img, &self.request.path, self.request.overwrite, &[]).map_err(|e| e.to_string())
+                }),
             ),
             Err(_) => {
                 ctx.request_repaint_after(Duration::from_millis(100));

@@ -1,103 +1,146 @@
-//! Side-panel editor for [`Settings`].
+//! Side-panel editor for the simulation's [`SimConfig`].
 
 use eframe::egui;
+use mocapsim_sim::SimConfig;
 
-use crate::settings::{Model, Settings};
+use crate::settings::{self, CONTROLLERS, MODELS};
 
-/// Editor state that is not part of the settings themselves.
-#[derive(Default)]
-pub struct SettingsPanel {
-    /// Controller name being typed; applied on Enter or when the field loses focus.
-    controller_draft: Option<String>,
+/// Colour of the selected joint's name.
+const SELECTED: egui::Color32 = egui::Color32::from_rgb(255, 210, 40);
+
+/// Draws the editor for `config`. `joints` are the capture's joint names (one row each),
+/// `frame_time` the capture's seconds per frame (for the controller defaults shown when a gain is
+/// unset), `selected` the selected joint (its row is marked).
+pub fn settings_ui(
+    ui: &mut egui::Ui,
+    config: &mut SimConfig,
+    joints: &[String],
+    frame_time: f64,
+    selected: Option<usize>,
+) {
+    egui::Grid::new("settings grid")
+        .num_columns(3)
+        .spacing([8.0, 6.0])
+        .show(ui, |ui| {
+            ui.label("Model");
+            egui::ComboBox::from_id_salt("model")
+                .selected_text(config.model.name())
+                .show_ui(ui, |ui| {
+                    for m in MODELS {
+                        ui.selectable_value(&mut config.model, m, m.name());
+                    }
+                });
+            ui.end_row();
+
+            ui.label("Controller");
+            egui::ComboBox::from_id_salt("controller")
+                .selected_text(config.controller.name())
+                .show_ui(ui, |ui| {
+                    for c in CONTROLLERS {
+                        ui.selectable_value(&mut config.controller, c, c.name());
+                    }
+                });
+            ui.end_row();
+
+            // Unset gains show the controller's default (what the run will use) until edited.
+            let defaults = config.control_params(frame_time);
+            gain_row(ui, "kf", &mut config.kf, defaults.kf, 0.05);
+            gain_row(ui, "kvc", &mut config.kvc, defaults.kvc, 0.01);
+
+            ui.label("Order");
+            let shown = config.order.unwrap_or(defaults.order);
+            egui::ComboBox::from_id_salt("order")
+                .selected_text(shown.to_string())
+                .show_ui(ui, |ui| {
+                    for o in settings::allowed_orders() {
+                        if ui.selectable_label(shown == o, o.to_string()).clicked() {
+                            config.order = Some(o);
+                        }
+                    }
+                });
+            default_button(ui, &mut config.order);
+            ui.end_row();
+        });
+
+    ui.separator();
+    ui.strong("Joints");
+    egui::ScrollArea::vertical()
+        .id_salt("joint settings")
+        .max_height(320.0)
+        .show(ui, |ui| {
+            egui::Grid::new("joint grid")
+                .striped(true)
+                .num_columns(5)
+                .show(ui, |ui| {
+                    ui.label("joint");
+                    ui.label("kv scale")
+                        .on_hover_text("Whole-capture velocity scale Kv; ranged scales are kept as they are");
+                    ui.label("ctrl").on_hover_text("The controller drives this joint's body");
+                    ui.label("lock").on_hover_text("Weld the bodies that meet at this joint");
+                    ui.label("mass");
+                    ui.end_row();
+                    for (i, name) in joints.iter().enumerate() {
+                        joint_row(ui, config, name, Some(i) == selected);
+                        ui.end_row();
+                    }
+                });
+        });
 }
 
-impl SettingsPanel {
-    /// Draws the editor for `s`; `selected` is the selected joint (its row is marked).
-    pub fn ui(&mut self, ui: &mut egui::Ui, s: &mut Settings, selected: Option<usize>) {
-        egui::Grid::new("settings grid")
-            .num_columns(2)
-            .spacing([8.0, 6.0])
-            .show(ui, |ui| {
-                ui.label("Model");
-                egui::ComboBox::from_id_salt("model")
-                    .selected_text(s.model.name())
-                    .show_ui(ui, |ui| {
-                        for m in Model::ALL {
-                            ui.selectable_value(&mut s.model, m, m.name());
-                        }
-                    });
-                ui.end_row();
+/// One gain: the set value or the default, and a button that returns to the default.
+fn gain_row(ui: &mut egui::Ui, label: &str, value: &mut Option<f64>, default: f64, speed: f64) {
+    ui.label(label);
+    let mut shown = value.unwrap_or(default);
+    let drag = egui::DragValue::new(&mut shown).speed(speed).range(0.0..=1.0e6);
+    let response = ui.add(drag);
+    if response.changed() {
+        *value = Some(shown);
+    }
+    if value.is_none() {
+        response.on_hover_text("the controller's default");
+    }
+    default_button(ui, value);
+    ui.end_row();
+}
 
-                ui.label("Controller");
-                let draft = self.controller_draft.get_or_insert_with(|| s.controller.clone());
-                let response = ui.add(egui::TextEdit::singleline(draft).desired_width(120.0));
-                if response.lost_focus() {
-                    if draft.trim() != s.controller {
-                        s.controller = draft.trim().to_string();
-                    }
-                    self.controller_draft = None;
-                } else if !response.has_focus() {
-                    // Follow outside changes (e.g. a loaded scenario) while not editing.
-                    self.controller_draft = None;
-                }
-                ui.end_row();
+/// A "default" button for a set value (clears it); a faint label while unset.
+fn default_button<T>(ui: &mut egui::Ui, value: &mut Option<T>) {
+    if value.is_some() {
+        if ui.small_button("default").on_hover_text("Use the controller's default").clicked() {
+            *value = None;
+        }
+    } else {
+        ui.weak("default");
+    }
+}
 
-                ui.label("kf");
-                ui.add(egui::DragValue::new(&mut s.kf).speed(0.05).range(0.0..=1.0e6));
-                ui.end_row();
-
-                ui.label("kvc");
-                ui.add(egui::DragValue::new(&mut s.kvc).speed(0.05).range(0.0..=1.0e6));
-                ui.end_row();
-
-                ui.label("Order");
-                egui::ComboBox::from_id_salt("order")
-                    .selected_text(s.order.to_string())
-                    .show_ui(ui, |ui| {
-                        for o in Settings::allowed_orders() {
-                            ui.selectable_value(&mut s.order, o, o.to_string());
-                        }
-                    });
-                ui.end_row();
-            });
-
-        ui.separator();
-        ui.strong("Joints");
-        egui::ScrollArea::vertical()
-            .id_salt("joint settings")
-            .show(ui, |ui| {
-                egui::Grid::new("joint grid")
-                    .striped(true)
-                    .num_columns(5)
-                    .show(ui, |ui| {
-                        ui.label("joint");
-                        ui.label("kv scale");
-                        ui.label("ctrl");
-                        ui.label("lock");
-                        ui.label("mass");
-                        ui.end_row();
-                        for (i, j) in s.joints.iter_mut().enumerate() {
-                            if Some(i) == selected {
-                                ui.colored_label(egui::Color32::from_rgb(255, 210, 40), &j.name);
-                            } else {
-                                ui.label(&j.name);
-                            }
-                            ui.add(
-                                egui::DragValue::new(&mut j.kv_scale)
-                                    .speed(0.01)
-                                    .range(0.0..=100.0),
-                            );
-                            ui.checkbox(&mut j.controlled, "");
-                            ui.checkbox(&mut j.locked, "");
-                            ui.add(
-                                egui::DragValue::new(&mut j.mass)
-                                    .speed(0.05)
-                                    .range(0.001..=1.0e4)
-                                    .suffix(" kg"),
-                            );
-                            ui.end_row();
-                        }
-                    });
-            });
+fn joint_row(ui: &mut egui::Ui, config: &mut SimConfig, name: &str, selected: bool) {
+    if selected {
+        ui.colored_label(SELECTED, name);
+    } else {
+        ui.label(name);
+    }
+    let mut kv = settings::kv_scale(config, name);
+    ui.horizontal(|ui| {
+        let drag = egui::DragValue::new(&mut kv).speed(0.01).range(0.0..=100.0);
+        if ui.add(drag).changed() {
+            settings::set_kv_scale(config, name, kv);
+        }
+        if settings::has_ranged_scale(config, name) {
+            ui.weak("+ranged").on_hover_text("This joint also has scales over frame ranges");
+        }
+    });
+    let mut controlled = settings::is_controlled(config, name);
+    if ui.checkbox(&mut controlled, "").changed() {
+        settings::set_controlled(config, name, controlled);
+    }
+    let mut locked = settings::is_locked(config, name);
+    if ui.checkbox(&mut locked, "").changed() {
+        settings::set_locked(config, name, locked);
+    }
+    let mut mass = settings::mass(config, name);
+    let drag = egui::DragValue::new(&mut mass).speed(0.05).range(0.001..=1.0e4).suffix(" kg");
+    if ui.add(drag).changed() {
+        settings::set_mass(config, name, mass);
     }
 }

@@ -151,7 +151,7 @@ impl Timeline {
             if let Some(d) = playback.diverged_at {
                 ui.colored_label(
                     egui::Color32::from_rgb(255, 90, 80),
-                    format!("diverged at {}", playback.frame_number(d)),
+                    format!("diverged after {}", playback.frame_number(d)),
                 );
             }
         });

@@ -11,5 +11,5 @@ mod target;
 pub use blit::Blit;
 pub use frame::{GHOST_BONE_RADIUS, GHOST_JOINT_RADIUS, SceneFrame};
 pub use scene::{DEPTH_FORMAT, SceneRenderer};
-pub use stills::{Headless, RenderError, render_stills, render_stills_on, save_png};
+pub use stills::{Headless, RenderError, encode_png, render_stills, render_stills_on, save_png, write_png};
 pub use target::SceneTarget;

@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use image::RgbaImage;
+use mocapsim_output::{Overwrite, write_bytes};
 
 use super::frame::SceneFrame;
 use super::scene::SceneRenderer;
@@ -238,27 +239,29 @@ fn read_buffer(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>, 
     Ok(data)
 }
 
-/// Saves `image` as PNG at `path`, writing a temporary file in the same
-/// folder first and renaming it, so `path` is never left half-written.
-pub fn save_png(image: &RgbaImage, path: &Path) -> Result<(), RenderError> {
-    let write_err = |message: String| RenderError::Write {
+/// Encodes `image` as PNG bytes.
+pub fn encode_png(image: &RgbaImage) -> Result<Vec<u8>, RenderError> {
+    let mut bytes = Vec::new();
+    image
+        .write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
+        .map_err(|e| RenderError::Gpu(format!("could not encode the PNG: {e}")))?;
+    Ok(bytes)
+}
+
+/// Saves `image` as PNG at `path` through [`mocapsim_output::write_bytes`]: a temporary file in
+/// the same folder renamed into place, so `path` is never left half-written. `overwrite` says
+/// whether an existing file may be replaced; the files in `inputs` never are.
+pub fn write_png(image: &RgbaImage, path: &Path, overwrite: Overwrite, inputs: &[&Path]) -> Result<(), RenderError> {
+    let bytes = encode_png(image)?;
+    write_bytes(path, overwrite, inputs, &bytes).map_err(|e| RenderError::Write {
         path: path.display().to_string(),
-        message,
-    };
-    let name = path
-        .file_name()
-        .ok_or_else(|| write_err("the path has no file name".into()))?
-        .to_string_lossy();
-    let tmp = path.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
-    let result = image
-        .save_with_format(&tmp, image::ImageFormat::Png)
-        .map_err(|e| write_err(e.to_string()))
-        .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| write_err(e.to_string())));
-    if result.is_err() {
-        // Best effort: do not leave the temporary file behind.
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+        message: e.to_string(),
+    })
+}
+
+/// Saves `image` as PNG at `path`, atomically, replacing an existing file (see [`write_png`]).
+pub fn save_png(image: &RgbaImage, path: &Path) -> Result<(), RenderError> {
+    write_png(image, path, Overwrite::Allow, &[])
 }
 
 #[cfg(test)]
@@ -283,17 +286,18 @@ mod tests {
 
     #[test]
     fn save_png_writes_atomically_and_reports_bad_paths() {
-        let dir = std::env::temp_dir().join(format!("mocapsim-viewer-png-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).expect("temp dir");
+        let tmp = tempfile::tempdir().expect("temp dir");
+        let dir = tmp.path();
         let path = dir.join("still.png");
         let img = RgbaImage::from_pixel(3, 2, image::Rgba([10, 20, 30, 255]));
         save_png(&img, &path).expect("saved");
         let back = image::open(&path).expect("readable").to_rgba8();
         assert_eq!(back, img);
-        let leftovers: Vec<_> = std::fs::read_dir(&dir).expect("list").flatten().collect();
+        let leftovers: Vec<_> = std::fs::read_dir(dir).expect("list").flatten().collect();
         assert_eq!(leftovers.len(), 1, "temporary file left behind");
         let bad = dir.join("missing-folder").join("x.png");
         assert!(matches!(save_png(&img, &bad), Err(RenderError::Write { .. })));
-        let _ = std::fs::remove_dir_all(&dir);
+        let refused = write_png(&img, &path, Overwrite::Refuse, &[]).expect_err("overwrote");
+        assert!(refused.to_string().contains("already exists"), "{refused}");
     }
 }

@@ -12,9 +12,11 @@ use std::path::Path;
 use std::time::Duration;
 
 use glam::Vec3;
-use mocapsim_viewer::backend::Backend;
+use mocapsim_output::{Overwrite, write_bytes};
+use mocapsim_sim::{BodyModel, ControllerKind, Scenario, SimConfig};
+use mocapsim_viewer::backend::{Backend, CaptureInfo};
 use mocapsim_viewer::playback::{BodyShape, Playback};
-use mocapsim_viewer::settings::{JointSettings, Model, Settings};
+use mocapsim_viewer::settings;
 
 /// Number of links in the chain.
 pub const LINKS: usize = 4;
@@ -49,15 +51,16 @@ pub fn joint_names() -> Vec<String> {
         .collect()
 }
 
-/// Settings with one entry per chain joint.
-pub fn default_settings() -> Settings {
-    Settings {
-        model: Model::Skeleton,
-        controller: "paper".into(),
-        kf: 3.0,
-        kvc: 1.0,
-        order: 5,
-        joints: joint_names().into_iter().map(JointSettings::new).collect(),
+/// `kf` when the settings leave it unset.
+pub const DEFAULT_KF: f64 = 3.0;
+
+/// The settings the demo starts with.
+pub fn default_settings() -> SimConfig {
+    SimConfig {
+        model: BodyModel::Skeleton,
+        controller: ControllerKind::Paper,
+        kf: Some(DEFAULT_KF),
+        ..SimConfig::default()
     }
 }
 
@@ -81,9 +84,11 @@ fn chain(angles: &[f32], t: f32) -> Vec<Vec3> {
 
 impl ChainBackend {
     /// The run for `s`, calling `progress` per frame.
-    pub fn run(&self, s: &Settings, progress: &dyn Fn(f32)) -> Playback {
+    pub fn run(&self, s: &SimConfig, progress: &dyn Fn(f32)) -> Playback {
         let frame_time = 1.0 / 30.0;
-        let lag = (0.8 / s.kf.max(0.1)) as f32;
+        let kf = s.kf.unwrap_or(DEFAULT_KF);
+        let lag = (0.8 / kf.max(0.1)) as f32;
+        let names = joint_names();
         let mut ghost = Vec::new();
         let mut bodies = Vec::new();
         let mut sq_error = Vec::new();
@@ -92,10 +97,10 @@ impl ChainBackend {
             let mocap: Vec<f32> = (0..LINKS).map(|k| angle(k, t)).collect();
             let sim: Vec<f32> = (0..LINKS)
                 .map(|k| {
-                    let joint = s.joints.get(k + 1);
-                    if joint.is_some_and(|j| j.locked) {
+                    let joint = &names[k + 1];
+                    if settings::is_locked(s, joint) {
                         0.0
-                    } else if joint.is_some_and(|j| !j.controlled) {
+                    } else if !settings::is_controlled(s, joint) {
                         0.5 * angle(k, t - 3.0 * lag)
                     } else {
                         angle(k, t - lag)
@@ -133,18 +138,27 @@ impl ChainBackend {
             bodies,
             body_joint: (1..=LINKS).chain([LINKS]).collect(),
             sq_error,
-            diverged_at: (s.kf > DIVERGE_KF).then_some(self.frames / 2),
+            diverged_at: (kf > DIVERGE_KF).then_some(self.frames / 2),
             floor_height: Some(0.0),
         }
     }
 }
 
 impl Backend for ChainBackend {
-    fn simulate(&self, s: &Settings, progress: &dyn Fn(f32)) -> Result<Playback, String> {
+    fn capture_info(&self) -> CaptureInfo {
+        CaptureInfo {
+            name: "swinging chain (test double)".into(),
+            source: None,
+            joint_names: joint_names(),
+            frame_time: 1.0 / 30.0,
+        }
+    }
+
+    fn simulate(&self, s: &SimConfig, progress: &dyn Fn(f32)) -> Result<Playback, String> {
         Ok(self.run(s, progress))
     }
 
-    fn export_bvh(&self, s: &Settings, path: &Path) -> Result<(), String> {
+    fn export_bvh(&self, s: &SimConfig, path: &Path) -> Result<(), String> {
         let p = self.run(s, &|_| {});
         let mut text = String::from(
             "HIERARCHY\nROOT pivot\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xposition Yposition Zposition\n}\nMOTION\n",
@@ -161,7 +175,7 @@ impl Backend for ChainBackend {
         std::fs::write(path, text).map_err(|e| e.to_string())
     }
 
-    fn metrics_json(&self, s: &Settings) -> Result<String, String> {
+    fn metrics_json(&self, s: &SimConfig) -> Result<String, String> {
         let p = self.run(s, &|_| {});
         let n = p.num_frames().max(1) as f32;
         let mean = (0..p.num_frames())
@@ -174,31 +188,11 @@ impl Backend for ChainBackend {
         ))
     }
 
-    fn load_scenario(&self, path: &Path) -> Result<Settings, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
-        let mut s = default_settings();
-        for line in text.lines().filter(|l| !l.trim().is_empty()) {
-            let (key, value) = line.split_once('=').ok_or_else(|| format!("bad line {line:?}"))?;
-            let (key, value) = (key.trim(), value.trim());
-            let num = || value.parse::<f64>().map_err(|e| format!("{key}: {e}"));
-            match key {
-                "model" => s.model = Model::from_name(value)?,
-                "controller" => s.controller = value.to_string(),
-                "kf" => s.kf = num()?,
-                "kvc" => s.kvc = num()?,
-                "order" => s.order = value.parse().map_err(|e| format!("order: {e}"))?,
-                _ => return Err(format!("unknown key {key:?}")),
-            }
-        }
-        s.validate()?;
-        Ok(s)
+    fn load_scenario(&self, path: &Path) -> Result<SimConfig, String> {
+        Scenario::load(path).map_err(|e| e.to_string())
     }
 
-    fn save_scenario(&self, s: &Settings, path: &Path) -> Result<(), String> {
-        let text = format!(
-            "model = {}\ncontroller = {}\nkf = {}\nkvc = {}\norder = {}\n",
-            s.model, s.controller, s.kf, s.kvc, s.order
-        );
-        std::fs::write(path, text).map_err(|e| e.to_string())
+    fn save_scenario(&self, s: &SimConfig, path: &Path) -> Result<(), String> {
+        write_bytes(path, Overwrite::Allow, &[], Scenario::to_toml(s).as_bytes()).map_err(|e| e.to_string())
     }
 }
