@@ -1,0 +1,119 @@
+//! A simulator run turned into the viewer's [`Playback`]: ghost, bodies and errors per frame,
+//! in the Y-up metre render space.
+
+use glam::DVec3;
+use mocapsim_sim::{BodyPose, PreparedCapture, RunOutput};
+
+use super::space::RenderSpace;
+use crate::playback::{BodyShape, Playback};
+
+/// Builds the playback of `out`, a run of `prepared` recorded with `trace` and `poses`.
+pub fn playback_from_run(prepared: &PreparedCapture, out: &RunOutput, space: &RenderSpace) -> Result<Playback, String> {
+    let frames = out.frames.len();
+    let first_frame = *out.frames.first().ok_or("the run recorded no frames")?;
+    if out.poses.len() != frames || out.positions.len() != frames {
+        return Err(format!(
+            "the run recorded {} poses and {} position rows for {frames} frames; it must be run with poses recorded",
+            out.poses.len(),
+            out.positions.len()
+        ));
+    }
+    if out.trace.len() + 1 != frames {
+        return Err(format!(
+            "the run recorded {} error rows for {frames} frames; it must be run with the trace recorded",
+            out.trace.len()
+        ));
+    }
+    if let Some((i, &f)) = out.frames.iter().enumerate().find(|&(i, &f)| f != first_frame + i) {
+        return Err(format!("recorded frame {i} is file frame {f}, expected {}", first_frame + i));
+    }
+    let mocap = |f: usize| -> Result<&[DVec3], String> {
+        f.checked_sub(prepared.first_frame)
+            .filter(|&k| k < prepared.frame_count())
+            .map(|k| prepared.positions(k))
+            .ok_or_else(|| format!("the run has frame {f}, which the capture does not"))
+    };
+    let ghost = out
+        .frames
+        .iter()
+        .map(|&f| Ok(mocap(f)?.iter().map(|&p| space.point(p)).collect()))
+        .collect::<Result<Vec<Vec<_>>, String>>()?;
+    // The trace starts at the second frame; the first is the initial pose, measured here the
+    // same way (squared distance of each simulated reference point from its joint).
+    let start_error = mocap(first_frame)?
+        .iter()
+        .zip(&out.positions[0])
+        .map(|(m, s)| m.distance_squared(*s) as f32)
+        .collect();
+    let sq_error = std::iter::once(start_error).chain(out.trace.iter().cloned()).collect();
+    let bodies = out
+        .poses
+        .iter()
+        .map(|row| row.iter().map(|pose| body_shape(pose, space)).collect())
+        .collect();
+    let body_joint = out.poses[0].iter().map(|p| p.joint).collect();
+    let bones = prepared
+        .parent
+        .iter()
+        .enumerate()
+        .filter_map(|(child, parent)| parent.map(|p| (p, child)))
+        .collect();
+    let playback = Playback {
+        frame_time: prepared.frame_time,
+        first_frame,
+        joint_names: prepared.names.clone(),
+        bones,
+        ghost,
+        bodies,
+        body_joint,
+        sq_error,
+        diverged_at: out.metrics.diverged.then_some(frames - 1),
+        floor_height: out.info.ground_plane.map(|g| space.height(g)),
+    };
+    playback.validate()?;
+    Ok(playback)
+}
+
+/// One body's collision shape in render space: a sphere when it has no half-bone vector, else
+/// the capsule between `origin ± rotation · half`.
+pub fn body_shape(pose: &BodyPose, space: &RenderSpace) -> BodyShape {
+    let radius = space.length(pose.radius);
+    if pose.half == DVec3::ZERO {
+        BodyShape::Sphere { center: space.point(pose.origin), radius }
+    } else {
+        let half = pose.rotation * pose.half;
+        BodyShape::Capsule { a: space.point(pose.origin - half), b: space.point(pose.origin + half), radius }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::{DQuat, Vec3};
+    use mocapsim_bvh::UpAxis;
+
+    #[test]
+    fn capsule_ends_are_origin_plus_minus_the_rotated_half_bone() {
+        let space = RenderSpace::new(UpAxis::Z, 0.5).expect("space");
+        let pose = BodyPose {
+            joint: 3,
+            base: Some(2),
+            origin: DVec3::new(0.0, 0.0, 2.0),
+            rotation: DQuat::from_rotation_z(std::f64::consts::FRAC_PI_2),
+            half: DVec3::new(1.0, 0.0, 0.0),
+            radius: 0.2,
+        };
+        let BodyShape::Capsule { a, b, radius } = body_shape(&pose, &space) else {
+            panic!("expected a capsule");
+        };
+        // Rotated half = +Y (file) = -Z (render); origin (0,0,2) file = (0,1,0) render at 0.5 m/unit.
+        assert!(a.distance(Vec3::new(0.0, 1.0, 0.5)) < 1e-5, "{a}");
+        assert!(b.distance(Vec3::new(0.0, 1.0, -0.5)) < 1e-5, "{b}");
+        assert!((radius - 0.1).abs() < 1e-6);
+        let sphere = BodyPose { half: DVec3::ZERO, base: None, ..pose };
+        assert_eq!(
+            body_shape(&sphere, &space),
+            BodyShape::Sphere { center: Vec3::new(0.0, 1.0, 0.0), radius: 0.1 }
+        );
+    }
+}
