@@ -19,6 +19,9 @@
 //! `ω_ref = ω_c − (h/2k)·α_ff`,
 //! `τ = I·(α_ff + Kp·log(q*(f)·q⁻¹) + Kf·(ω_ref − ω))`.
 //!
+//! Under this law a velocity scale `Kvc·Kv ≠ 1` scales how fast a body's bone turns relative
+//! to its parent instead of its target velocity (see [`crate::ScaledMotion`]).
+//!
 //! Rapier moves a body by `h·v + (k+1)/2k·a·h²` over a frame of `k` substeps under a constant
 //! force, so with `Kv = Kvc = 1` these feed-forward terms carry a free body that starts on its
 //! target along it (exactly for k = 1 and n = 3); the PD terms only correct what the links, the
@@ -178,7 +181,8 @@ mod tests {
         // Rapier: q' = normalize((w·h/2, 1)·q).
         let half = w * (h * 0.5);
         let q = (Quat::from_xyzw(half.x, half.y, half.z, 1.0) * from).normalize();
-        assert!(q.angle_between(to) < 1e-5, "{}", q.angle_between(to));
+        let v = Vec3::new(0.3, -1.2, 0.8);
+        assert!((q * v).distance(to * v) < 1e-5, "{}", (q * v).distance(to * v));
     }
 
     #[test]
