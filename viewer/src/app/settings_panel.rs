@@ -90,8 +90,8 @@ pub fn settings_ui(
 /// One gain: the set value or the default, and a button that returns to the default.
 fn gain_row(ui: &mut egui::Ui, label: &str, value: &mut Option<f64>, default: f64, speed: f64) {
     ui.label(label);
-    let mut shown = value.unwrap_or(default);
-    let drag = egui::DragValue::new(&mut shown).speed(speed).range(0.0..=1.0e6);
+    let mut shown = value.unwrap_or_else(|| tidy(default));
+    let drag = egui::DragValue::new(&mut shown).speed(speed).range(0.0..=1.0e6).max_decimals(4);
     let response = ui.add(drag);
     if response.changed() {
         *value = Some(shown);
@@ -101,6 +101,15 @@ fn gain_row(ui: &mut egui::Ui, label: &str, value: &mut Option<f64>, default: f6
     }
     default_button(ui, value);
     ui.end_row();
+}
+
+/// `v` rounded to 9 significant digits, so a computed default such as 0.75 × 60 shows as 45.
+fn tidy(v: f64) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let scale = 10f64.powi(8 - v.abs().log10().floor() as i32);
+    (v * scale).round() / scale
 }
 
 /// A "default" button for a set value (clears it); a faint label while unset.
@@ -142,5 +151,17 @@ fn joint_row(ui: &mut egui::Ui, config: &mut SimConfig, name: &str, selected: bo
     let drag = egui::DragValue::new(&mut mass).speed(0.05).range(0.001..=1.0e4).suffix(" kg");
     if ui.add(drag).changed() {
         settings::set_mass(config, name, mass);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tidy;
+
+    #[test]
+    fn defaults_are_shown_without_rounding_noise() {
+        assert_eq!(tidy(44.999_999_999_9), 45.0);
+        assert_eq!(tidy(24.1933), 24.1933);
+        assert_eq!(tidy(0.0), 0.0);
     }
 }
