@@ -3,7 +3,8 @@
 //! The capture is read and prepared (forward kinematics of every frame) once and kept; each
 //! simulation runs [`mocapsim_sim::run`] with the trace and the body poses recorded and is
 //! converted to a [`Playback`] in the viewer's Y-up metre space ([`RenderSpace`]). The last run
-//! is kept too, so exporting its metrics or motion does not simulate it again.
+//! is kept too, so exporting its metrics or motion (BVH, by [`simulated_bvh`]) does not
+//! simulate it again.
 
 mod convert;
 mod space;
@@ -11,8 +12,9 @@ mod space;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
-use mocapsim_bvh::{Capture, CaptureOptions, FrameCount, PositionChannels, TPosePolicy, UpAxis};
-use mocapsim_output::{Overwrite, write_bytes};
+use mocapsim_bvh::{Capture, CaptureOptions, FrameCount, PositionChannels, TPosePolicy, UpAxis, write_bvh};
+use mocapsim_output::{Overwrite, write_bytes, write_file};
+use mocapsim_sim::export::simulated_bvh;
 use mocapsim_sim::{MetricsDoc, PreparedCapture, Record, RunOutput, Scenario, SimConfig, run};
 
 use crate::backend::{Backend, CaptureInfo};
@@ -186,8 +188,11 @@ impl Backend for SimBackend {
         Ok(playback)
     }
 
-    fn export_bvh(&self, _s: &SimConfig, _path: &Path) -> Result<(), String> {
-        Err("BVH export is not available in this build yet (it needs the simulator's export module)".into())
+    fn export_bvh(&self, s: &SimConfig, path: &Path) -> Result<(), String> {
+        let simulated = self.simulated(s)?;
+        let loaded = &simulated.loaded;
+        let bvh = simulated_bvh(&loaded.capture, &loaded.prepared, &simulated.output).map_err(|e| e.to_string())?;
+        write_file(path, Overwrite::Allow, &self.inputs(), |w| write_bvh(&bvh, w)).map_err(|e| e.to_string())
     }
 
     fn metrics_json(&self, s: &SimConfig) -> Result<String, String> {
