@@ -6,7 +6,8 @@
 //! - [`sim`]: the Rapier-based controlled skeleton, controllers and error metrics;
 //! - [`tune`]: the Monte Carlo (Algorithm 1) and Nelder–Mead tuners;
 //! - [`plot`]: PNG line plots;
-//! - [`output`]: output files written atomically.
+//! - [`output`]: output files written atomically;
+//! - [`viewer`] (feature `viewer`, on by default): the desktop viewer and headless stills.
 //!
 //! ```
 //! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures/bvh/141_02.bvh");
@@ -19,3 +20,5 @@ pub use mocapsim_output as output;
 pub use mocapsim_plot as plot;
 pub use mocapsim_sim as sim;
 pub use mocapsim_tune as tune;
+#[cfg(feature = "viewer")]
+pub use mocapsim_viewer as viewer;

@@ -8,9 +8,13 @@ mod info;
 mod numbers;
 mod positions;
 mod positions_csv;
+#[cfg(feature = "viewer")]
+mod render;
 mod sim_args;
 mod simulate;
 mod tune;
+#[cfg(feature = "viewer")]
+mod view;
 
 pub use error::CliError;
 
@@ -34,6 +38,12 @@ enum Command {
     Tune(tune::TuneArgs),
     /// Compare the per-body forces and torques of two scenarios on one capture (paper, Table 3).
     Compare(compare::CompareArgs),
+    /// Open the desktop viewer: the simulated bodies over the capture's ghost, live settings.
+    #[cfg(feature = "viewer")]
+    View(view::ViewArgs),
+    /// Render stills of chosen frames (ghost and simulation overlaid) to a PNG, without a window.
+    #[cfg(feature = "viewer")]
+    Render(render::RenderArgs),
 }
 
 /// Runs the parsed command.
@@ -44,5 +54,9 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Command::Simulate(a) => simulate::run_simulate(a),
         Command::Tune(a) => tune::run_tune(a),
         Command::Compare(a) => compare::run_compare(a),
+        #[cfg(feature = "viewer")]
+        Command::View(a) => view::run_view(a),
+        #[cfg(feature = "viewer")]
+        Command::Render(a) => render::run_render(a),
     }
 }

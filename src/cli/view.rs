@@ -1,0 +1,71 @@
+//! `mocapsim view`: the desktop viewer on a capture, with live settings.
+
+use super::capture_args::CaptureArgs;
+use super::sim_args::SimArgs;
+use super::CliError;
+use mocapsim::output::OutputError;
+use mocapsim::viewer::{run_viewer_with, CaptureSource, ScreenshotRequest, SimBackend, ViewerOptions};
+use mocapsim::output::Overwrite;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+/// Arguments of `mocapsim view`.
+#[derive(Debug, clap::Args)]
+pub struct ViewArgs {
+    #[command(flatten)]
+    pub capture: CaptureArgs,
+    #[command(flatten)]
+    pub sim: SimArgs,
+    /// For scripts: seconds after the window opens (and the first run is shown) to save a
+    /// screenshot to --screenshot-out and quit.
+    #[arg(long, value_name = "SECS", hide = true, requires = "screenshot_out")]
+    pub screenshot_after: Option<f64>,
+    /// For scripts: the screenshot PNG to write (after 3 s unless --screenshot-after says).
+    #[arg(long, value_name = "PATH", hide = true)]
+    pub screenshot_out: Option<PathBuf>,
+    /// Replace an existing screenshot file.
+    #[arg(long, hide = true)]
+    pub force: bool,
+}
+
+/// Where the capture comes from, with the reading flags that override the configuration.
+pub fn capture_source(args: &CaptureArgs) -> CaptureSource {
+    CaptureSource {
+        path: args.file.clone(),
+        position_channels: args.position_channels(),
+        tpose: args.tpose(),
+        frame_count: args.options_over(Default::default()).frame_count,
+    }
+}
+
+/// Refuses an output path that exists (without `force`) or is one of the inputs, before any
+/// work starts; the file itself is still written atomically later.
+pub fn check_output(path: &Path, force: bool, inputs: &[&Path]) -> Result<(), CliError> {
+    let same = |i: &Path| matches!((path.canonicalize(), i.canonicalize()), (Ok(a), Ok(b)) if a == b);
+    if inputs.iter().any(|i| same(i)) {
+        return Err(OutputError::IsInput(path.to_path_buf()).into());
+    }
+    if !force && path.exists() {
+        return Err(OutputError::Exists(path.to_path_buf()).into());
+    }
+    Ok(())
+}
+
+fn screenshot(args: &ViewArgs) -> Result<Option<ScreenshotRequest>, CliError> {
+    let Some(path) = &args.screenshot_out else { return Ok(None) };
+    let secs = args.screenshot_after.unwrap_or(3.0);
+    let after = Duration::try_from_secs_f64(secs).map_err(|e| CliError::BadInput(format!("--screenshot-after {secs}: {e}")))?;
+    check_output(path, args.force, &[&args.capture.file])?;
+    let overwrite = if args.force { Overwrite::Allow } else { Overwrite::Refuse };
+    Ok(Some(ScreenshotRequest { after, path: path.clone(), overwrite }))
+}
+
+/// Runs `mocapsim view`.
+pub fn run_view(args: ViewArgs) -> Result<(), CliError> {
+    let config = args.sim.config()?;
+    let screenshot = screenshot(&args)?;
+    let backend = SimBackend::load(capture_source(&args.capture), &config).map_err(CliError::BadInput)?;
+    let name = args.capture.file.file_name().map_or_else(|| args.capture.file.display().to_string(), |n| n.to_string_lossy().into_owned());
+    let options = ViewerOptions { title: format!("mocapsim — {name}"), screenshot };
+    run_viewer_with(Box::new(backend), config, options).map_err(CliError::Failed)
+}
