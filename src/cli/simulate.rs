@@ -9,8 +9,7 @@ use mocapsim::bvh::{Capture, CaptureOptions};
 use mocapsim::sim::export::simulated_bvh;
 use mocapsim::output::{write_bytes, write_file, Overwrite};
 use mocapsim::plot::{LinePlot, Series};
-use mocapsim::sim::{run, Metrics, PreparedCapture, Record, RunInfo, RunOutput, SimConfig};
-use serde::Serialize;
+use mocapsim::sim::{run, MetricsDoc, PreparedCapture, Record, RunOutput, SimConfig};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -46,15 +45,6 @@ pub struct SimulateArgs {
     /// Print the metrics JSON instead of the table.
     #[arg(long)]
     pub json: bool,
-}
-
-/// The metrics JSON document: the metrics at the top level, then what the run was.
-#[derive(Serialize)]
-pub struct MetricsDoc<'a> {
-    #[serde(flatten)]
-    pub metrics: &'a Metrics,
-    pub file: String,
-    pub run: &'a RunInfo,
 }
 
 /// A capture loaded, prepared and simulated.
@@ -198,13 +188,13 @@ pub fn run_simulate(args: SimulateArgs) -> Result<(), CliError> {
         let bvh = simulated_bvh(&capture, &prepared, &out).map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
         write_file(path, overwrite, &inputs, |w| mocapsim::bvh::write_bvh(&bvh, w))?;
     }
-    let doc = MetricsDoc { metrics: &out.metrics, file: file.display().to_string(), run: &out.info };
+    let doc = MetricsDoc::new(&out, file.display().to_string());
     if let Some(path) = &args.metrics {
-        let text = serde_json::to_string_pretty(&doc).map_err(|e| CliError::Failed(e.to_string()))?;
+        let text = doc.to_json_pretty().map_err(|e| CliError::Failed(e.to_string()))?;
         write_bytes(path, overwrite, &inputs, format!("{text}\n").as_bytes())?;
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&doc).map_err(|e| CliError::Failed(e.to_string()))?);
+        println!("{}", doc.to_json_pretty().map_err(|e| CliError::Failed(e.to_string()))?);
     } else {
         print_table(&out, &file);
     }
