@@ -71,4 +71,42 @@ done
 "$bin" tune "$here/fixtures/bvh/141_02.bvh" --controller paper --unit-scale 1 --points 100 --max-order 19 --seed 1 \
   --method both --plot "$here/docs/tune_convergence.png" --out "$tmp/both.json" --force > "$out/tune_methods.txt" 2>&1
 python3 -c "import json; v=json.load(open('$tmp/both.json')); [print(m['method'], m['evaluations'], m['best']) for m in v['methods']]" >> "$out/tune_methods.txt"
+# Generated animations: each example scenario against the unscaled run (kick_base.toml) on a
+# shared file: the Table 3 figures, the error of each run against the capture, how far the
+# generated motion moved from the unscaled one, and stills (ghost = capture, orange = generated).
+scenario() { # name file frames
+  local name=$1 file=$2 frames=$3 sc=examples/scenarios
+  "$bin" compare "$sc/kick_base.toml" "$sc/$name.toml" "$file" --out "$tmp/cmp.json" --force > /dev/null
+  for s in kick_base "$name"; do
+    "$bin" simulate "$file" --scenario "$sc/$s.toml" --metrics "$tmp/$s.json" --positions-out "$tmp/$s.csv" --force > /dev/null || true
+  done
+  "$bin" render "$file" --scenario "$sc/$name.toml" --frames "$frames" --size 360x360 --out "$here/docs/scenario_$name.png" --force
+  python3 - "$tmp" "$name" "$file" <<'PY'
+import csv, json, sys, collections
+tmp, name, file = sys.argv[1:]
+cmp = json.load(open(f"{tmp}/cmp.json"))
+base, other = (json.load(open(f"{tmp}/{s}.json")) for s in ("kick_base", name))
+def pos(s):
+    return {(r["frame"], r["joint"]): tuple(float(r[k]) for k in "xyz") for r in csv.DictReader(open(f"{tmp}/{s}.csv"))}
+pb, po = pos("kick_base"), pos(name)
+moved = collections.defaultdict(list)
+for key, p in po.items():
+    if key in pb:
+        moved[key[1]].append(sum((a - b) ** 2 for a, b in zip(p, pb[key])))
+per_joint = {j: sum(v) / len(v) for j, v in moved.items()}
+print(f"## {name} on {file.split('/')[-1]} ({cmp['frames']} frames; forces in {cmp['force_unit']}, torques in {cmp['torque_unit']})")
+print(f"error against the capture: unscaled e2 {base['mean_sq_err']:.4g} units², gap {base['max_joint_gap_mm']:.3f} mm; {name} e2 {other['mean_sq_err']:.4g} units², gap {other['max_joint_gap_mm']:.3f} mm, diverged {other['diverged']}")
+print(f"generated vs unscaled simulated positions: mean over joints {sum(per_joint.values()) / len(per_joint):.4g} units²")
+print("| joint | F̄² diff | τ̄² diff | generated − unscaled position, mean sq (units²) |")
+print("|---|---|---|---|")
+for j in cmp["joints"]:
+    print(f"| {j['name']} | {j['force_sq_diff']:.4g} | {j['torque_sq_diff']:.4g} | {per_joint.get(j['name'], float('nan')):.4g} |")
+print()
+PY
+}
+{
+  scenario kick_harder "$cmu/variants/martial_04_daz.bvh" 360,380,400
+  scenario asymmetric "$cmu/02_01.bvh" 100,200,300
+  scenario zombie "$cmu/02_01.bvh" 100,200,300
+} > "$out/scenarios.md"
 echo "wrote $out"

@@ -1,4 +1,6 @@
 //! Helpers for the end-to-end tests: run the built `mocapsim` binary, find captures.
+// Each test file uses its own subset of these helpers.
+#![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

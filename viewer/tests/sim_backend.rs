@@ -25,14 +25,18 @@ fn playback_is_a_y_up_metre_figure_standing_on_the_ground() {
     assert_eq!(p.first_frame, 1);
     assert_eq!(p.num_frames(), 112);
     assert_eq!(p.diverged_at, None);
-    // A person, in metres, Y up: about 1.5–2 m tall, feet near the ground plane.
+    // A person, in metres, Y up, feet near the ground plane. 141_02's figure is 1.35 m tall to
+    // its head's End Site (`mocapsim info`); its joints span about 1.26 m at most, less mid-stride.
     let floor = p.floor_height.expect("the ground is on by default");
+    let mut tallest = 0.0f32;
     for frame in &p.ghost {
         let lo = frame.iter().map(|v| v.y).fold(f32::INFINITY, f32::min);
         let hi = frame.iter().map(|v| v.y).fold(f32::NEG_INFINITY, f32::max);
-        assert!((1.2..2.2).contains(&(hi - lo)), "figure height {} m", hi - lo);
+        assert!((0.9..2.2).contains(&(hi - lo)), "figure height {} m", hi - lo);
         assert!(lo > floor - 0.05 && lo < floor + 0.3, "lowest joint {lo} m, ground {floor} m");
+        tallest = tallest.max(hi - lo);
     }
+    assert!((1.15..2.2).contains(&tallest), "tallest frame {tallest} m");
     // The bodies follow the ghost: every body is close to its joint's mocap position.
     let mut capsules = 0;
     for (frame, bodies) in p.bodies.iter().enumerate() {
