@@ -68,7 +68,12 @@ where
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let tmp = tempfile::Builder::new().prefix(".mocapsim-").suffix(".tmp").tempfile_in(&dir).map_err(io_err)?;
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".mocapsim-").suffix(".tmp");
+    if let Some(mode) = file_mode(path) {
+        builder.permissions(mode);
+    }
+    let tmp = builder.tempfile_in(&dir).map_err(io_err)?;
     {
         let mut w = BufWriter::new(tmp.as_file());
         fill(&mut w).map_err(io_err)?;
@@ -85,6 +90,19 @@ where
             }
         }),
     }
+}
+
+/// The mode the output gets: the replaced file's, or what `File::create` gives (0o666 less the
+/// umask) instead of a temporary file's owner-only 0o600.
+#[cfg(unix)]
+fn file_mode(path: &Path) -> Option<std::fs::Permissions> {
+    use std::os::unix::fs::PermissionsExt;
+    Some(std::fs::metadata(path).map_or_else(|_| std::fs::Permissions::from_mode(0o666), |m| m.permissions()))
+}
+
+#[cfg(not(unix))]
+fn file_mode(_path: &Path) -> Option<std::fs::Permissions> {
+    None
 }
 
 /// Writes bytes to `path` atomically (see [`write_file`]).
@@ -120,6 +138,22 @@ mod tests {
         let err = write_bytes(&alias, Overwrite::Allow, &[&input], b"x").unwrap_err();
         assert!(matches!(err, OutputError::IsInput(_)));
         assert_eq!(std::fs::read(&input).unwrap(), b"mocap");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn outputs_get_the_mode_a_plain_create_gives_and_replacing_keeps_the_mode() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let plain = dir.path().join("plain");
+        std::fs::write(&plain, b"x").unwrap();
+        let ours = dir.path().join("ours");
+        write_bytes(&ours, Overwrite::Refuse, &[], b"x").unwrap();
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode(&ours), mode(&plain));
+        std::fs::set_permissions(&ours, std::fs::Permissions::from_mode(0o640)).unwrap();
+        write_bytes(&ours, Overwrite::Allow, &[], b"y").unwrap();
+        assert_eq!(mode(&ours), 0o640);
     }
 
     #[test]
