@@ -53,5 +53,10 @@ fn control_loop(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, control_loop);
+criterion_group! {
+    name = benches;
+    // criterion's reports draw text through plotters, which needs its font registered.
+    config = { mocapsim::plot::register_font(); Criterion::default() };
+    targets = control_loop
+}
 criterion_main!(benches);

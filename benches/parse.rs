@@ -33,5 +33,10 @@ fn parse(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, parse);
+criterion_group! {
+    name = benches;
+    // criterion's reports draw text through plotters, which needs its font registered.
+    config = { mocapsim::plot::register_font(); Criterion::default() };
+    targets = parse
+}
 criterion_main!(benches);

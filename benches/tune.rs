@@ -25,5 +25,10 @@ fn simulations_per_second(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, simulations_per_second);
+criterion_group! {
+    name = benches;
+    // criterion's reports draw text through plotters, which needs its font registered.
+    config = { mocapsim::plot::register_font(); Criterion::default() };
+    targets = simulations_per_second
+}
 criterion_main!(benches);

@@ -65,7 +65,10 @@ pub enum PlotError {
 
 const FONT: &str = "sans-serif";
 
-fn register_font() {
+/// Registers the font plotters draws text with, once per process. Plotting here does it itself;
+/// anything else drawing text with plotters in the same build needs it too (this build's
+/// plotters takes fonts from registration, not from the system), e.g. criterion's bench reports.
+pub fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         // The bytes are a valid TrueType font shipped by egui; failure would only mean
