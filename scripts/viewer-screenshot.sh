@@ -12,6 +12,7 @@
 # viewer also waits for the first simulation); MIN_COLOURS (default 200) = distinct colours
 # required; CAPTURE (default fixtures/bvh/141_02.bvh); NO_APT=1 skips installing packages
 # (they must be there already). The install step needs Debian (apt-get) and root.
+# Exits 0 when both screenshots are fine, 77 when no X server can be started, 1 otherwise.
 set -euo pipefail
 
 cd "$(dirname "$0")/.."
@@ -59,7 +60,8 @@ cleanup() {
 }
 trap cleanup EXIT
 for _ in $(seq 50); do xdpyinfo >/dev/null 2>&1 && break; sleep 0.2; done
-xdpyinfo >/dev/null 2>&1 || { echo "Xvfb did not start; see $LOG_DIR/xvfb.log" >&2; exit 1; }
+# Exit code 77: this environment cannot run the check at all (.ci/run reports it as not run).
+xdpyinfo >/dev/null 2>&1 || { echo "Xvfb did not start; see $LOG_DIR/xvfb.log" >&2; exit 77; }
 
 # Only X11 under Xvfb (no Wayland).
 unset WAYLAND_DISPLAY
@@ -82,8 +84,13 @@ if ! xwininfo -root -tree 2>/dev/null | grep -q '"mocapsim'; then
   cat "$LOG_DIR/view.log" >&2
   exit 1
 fi
-# What the X server shows while the app runs (the in-app screenshot closes the window).
-sleep $(( SECS > 2 ? SECS - 1 : 1 ))
+# What the X server shows while the app runs (the in-app screenshot closes the window): two
+# captures a second apart, which differ only if the window is playing.
+X_EARLY="$LOG_DIR/viewer-xvfb-early.png"
+rm -f "$X_EARLY"
+sleep $(( SECS > 3 ? SECS - 2 : 1 ))
+import -window root "$X_EARLY" || echo "warning: import could not capture the X screen" >&2
+sleep 1
 import -window root "$X_SHOT" || echo "warning: import could not capture the X screen" >&2
 
 status=0
@@ -110,4 +117,14 @@ check() {
 }
 check "$APP_SHOT"
 if [[ -s "$X_SHOT" ]]; then check "$X_SHOT"; fi
+if [[ -s "$X_SHOT" && -s "$X_EARLY" ]]; then
+  # ImageMagick's compare exits 1 when the images differ; its count goes to stderr.
+  changed=$(compare -metric AE "$X_EARLY" "$X_SHOT" null: 2>&1 >/dev/null || true)
+  changed=${changed%% *}  # newer ImageMagick appends the normalised value
+  echo "pixels changed in one second of playback: $changed"
+  if [[ ! "$changed" =~ ^[0-9]+$ ]] || ((changed < 100)); then
+    echo "the window did not change in a second: it is not playing" >&2
+    exit 1
+  fi
+fi
 echo "ok: screenshots in $OUT_DIR"
