@@ -13,7 +13,7 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 file=$(realpath "${1:-$here/../shared/data/bvh/cmu/01_01.bvh}")
 rounds=${2:-5}
 anchors=$here/../shared/anchors
-bin=$here/target/release/mocapsim
+bin=${CARGO_TARGET_DIR:-$here/target}/release/mocapsim
 [ -x "$bin" ] || { echo "build first: cargo build --release" >&2; exit 2; }
 python3 -c "import pybullet, mujoco, numpy" 2>/dev/null || { echo "needs: pip install pybullet mujoco numpy" >&2; exit 2; }
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT

@@ -6,7 +6,7 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 cd "$here"
 cargo build --release --bin mocapsim
-bin=$here/target/release/mocapsim
+bin=${CARGO_TARGET_DIR:-$here/target}/release/mocapsim
 cmu=$(realpath "$here/../shared/data/bvh/cmu")
 out=$here/docs/measurements
 mkdir -p "$out"

@@ -47,7 +47,7 @@ fi
 
 echo "building mocapsim"
 cargo build -q --bin mocapsim
-MOCAPSIM=target/debug/mocapsim
+MOCAPSIM=${CARGO_TARGET_DIR:-target}/debug/mocapsim
 
 DISPLAY_NUM=${DISPLAY_NUM:-99}
 export DISPLAY=":$DISPLAY_NUM"

@@ -112,7 +112,12 @@ impl LinePlot {
         if y1 <= y0 {
             y1 = if self.log_y { y0 * 10.0 } else { y0 + 1.0 };
         }
-        if !self.log_y {
+        if self.log_y {
+            // Whole decades, so the axis always has labelled ticks (a range inside one decade
+            // would show none).
+            y0 = 10f64.powf(y0.log10().floor());
+            y1 = 10f64.powf(y1.log10().ceil()).max(y0 * 10.0);
+        } else {
             let pad = (y1 - y0) * 0.05;
             y0 = if y0 >= 0.0 { (y0 - pad).max(0.0) } else { y0 - pad };
             y1 += pad;
@@ -198,6 +203,16 @@ mod tests {
         assert!(has(COLORS[0]) && has(COLORS[1]));
         // Text was drawn: some dark grey antialiased pixels exist besides the lines.
         assert!(rgb.chunks(3).filter(|p| p[0] < 100 && p[1] < 100 && p[2] < 100).count() > 50);
+    }
+
+    #[test]
+    fn a_log_axis_spans_whole_decades_so_it_has_labelled_ticks() {
+        let within_one = LinePlot { series: vec![Series::new("e", vec![(0.0, 0.92), (9.0, 0.17)])], log_y: true, ..LinePlot::default() };
+        let (_, _, y0, y1) = within_one.bounds().unwrap();
+        assert_eq!((y0, y1), (0.1, 1.0));
+        let flat = LinePlot { series: vec![Series::new("e", vec![(0.0, 1.0), (9.0, 1.0)])], log_y: true, ..LinePlot::default() };
+        let (_, _, y0, y1) = flat.bounds().unwrap();
+        assert_eq!((y0, y1), (1.0, 10.0));
     }
 
     #[test]
