@@ -45,7 +45,7 @@ pub struct LinePlot {
     pub y_label: String,
     /// The lines.
     pub series: Vec<Series>,
-    /// A logarithmic Y axis.
+    /// A logarithmic Y axis, used when the data span two decades or more (else linear).
     pub log_y: bool,
 }
 
@@ -94,7 +94,16 @@ fn draw_err<E: std::fmt::Debug>(e: E) -> PlotError {
 }
 
 impl LinePlot {
+    /// Whether the Y axis is drawn logarithmic: asked for, and the data span at least two
+    /// decades (inside fewer, a log axis would have at most one labelled tick).
+    fn log_axis(&self) -> bool {
+        let ys = || self.series.iter().flat_map(|s| s.points.iter()).map(|p| p.1).filter(|y| y.is_finite() && *y > 0.0);
+        let (lo, hi) = (ys().fold(f64::INFINITY, f64::min), ys().fold(f64::NEG_INFINITY, f64::max));
+        self.log_y && lo.is_finite() && hi / lo >= 100.0
+    }
+
     fn bounds(&self) -> Option<(f64, f64, f64, f64)> {
+        let log = self.log_axis();
         let pts = self.series.iter().flat_map(|s| s.points.iter()).filter(|(x, y)| x.is_finite() && y.is_finite() && (!self.log_y || *y > 0.0));
         let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
         for &(x, y) in pts {
@@ -110,11 +119,10 @@ impl LinePlot {
             x1 = x0 + 1.0;
         }
         if y1 <= y0 {
-            y1 = if self.log_y { y0 * 10.0 } else { y0 + 1.0 };
+            y1 = y0 + 1.0;
         }
-        if self.log_y {
-            // Whole decades, so the axis always has labelled ticks (a range inside one decade
-            // would show none).
+        if log {
+            // Whole decades, so the axis ends on labelled ticks.
             y0 = 10f64.powf(y0.log10().floor());
             y1 = 10f64.powf(y1.log10().ceil()).max(y0 * 10.0);
         } else {
@@ -165,7 +173,7 @@ impl LinePlot {
                     }
                 }};
             }
-            if self.log_y {
+            if self.log_axis() {
                 draw!(builder.build_cartesian_2d(x0..x1, (y0..y1).log_scale()).map_err(draw_err)?);
             } else {
                 draw!(builder.build_cartesian_2d(x0..x1, y0..y1).map_err(draw_err)?);
@@ -206,13 +214,16 @@ mod tests {
     }
 
     #[test]
-    fn a_log_axis_spans_whole_decades_so_it_has_labelled_ticks() {
+    fn a_log_axis_spans_whole_decades_and_only_when_the_data_do() {
+        let decades = LinePlot { series: vec![Series::new("e", vec![(0.0, 0.92), (9.0, 0.0017)])], log_y: true, ..LinePlot::default() };
+        assert!(decades.log_axis());
+        let (_, _, y0, y1) = decades.bounds().unwrap();
+        assert_eq!((y0, y1), (0.001, 1.0));
+        // Inside one decade a log axis would show at most one label: the axis is linear.
         let within_one = LinePlot { series: vec![Series::new("e", vec![(0.0, 0.92), (9.0, 0.17)])], log_y: true, ..LinePlot::default() };
+        assert!(!within_one.log_axis());
         let (_, _, y0, y1) = within_one.bounds().unwrap();
-        assert_eq!((y0, y1), (0.1, 1.0));
-        let flat = LinePlot { series: vec![Series::new("e", vec![(0.0, 1.0), (9.0, 1.0)])], log_y: true, ..LinePlot::default() };
-        let (_, _, y0, y1) = flat.bounds().unwrap();
-        assert_eq!((y0, y1), (1.0, 10.0));
+        assert!(y0 < 0.17 && y0 >= 0.0 && y1 > 0.92 && y1 < 1.0, "{y0}..{y1}");
     }
 
     #[test]
