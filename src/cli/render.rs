@@ -9,7 +9,7 @@ use mocapsim::output::Overwrite;
 use mocapsim::viewer::panels::{frame_indices, render_panels, PanelsError};
 use mocapsim::viewer::render::{write_png, Headless, RenderError};
 use mocapsim::viewer::SimBackend;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Arguments of `mocapsim render`. The simulation's own frame range is `--sim-frames` here,
 /// since `--frames` names the stills.
@@ -57,7 +57,7 @@ fn panels_error(e: PanelsError) -> CliError {
 /// Runs `mocapsim render`.
 pub fn run_render(args: RenderArgs) -> Result<(), CliError> {
     let config = args.sim.config()?;
-    let inputs: Vec<&Path> = [Some(args.capture.file.as_path()), args.sim.scenario.as_deref(), args.sim.params.as_deref()].into_iter().flatten().collect();
+    let inputs = args.sim.inputs(&args.capture.file);
     check_output(&args.out, args.force, &inputs)?;
     let backend = SimBackend::load(capture_source(&args.capture), &config).map_err(CliError::BadInput)?;
     // Frames outside the capture are refused before the (slower) run.

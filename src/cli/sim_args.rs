@@ -4,7 +4,7 @@
 use super::CliError;
 use mocapsim::bvh::UpAxis;
 use mocapsim::sim::{BodyModel, ControllerKind, Scenario, SimConfig, TunedParams};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Body models on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -106,6 +106,12 @@ pub struct SimArgs {
 }
 
 impl SimArgs {
+    /// The files a run reads: `capture`, and the scenario and parameters files if given. No
+    /// output may replace them.
+    pub fn inputs<'a>(&'a self, capture: &'a Path) -> Vec<&'a Path> {
+        [Some(capture), self.scenario.as_deref(), self.params.as_deref()].into_iter().flatten().collect()
+    }
+
     /// The configuration these flags describe.
     pub fn config(&self) -> Result<SimConfig, CliError> {
         let mut config = match &self.scenario {

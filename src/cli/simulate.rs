@@ -79,10 +79,11 @@ fn print_table(out: &RunOutput, file: &Path) {
         if i.merged_joints.is_empty() { "none".to_string() } else { i.merged_joints.join(", ") }
     );
     let ground = match (i.floor, i.ground_plane) {
-        (Some(f), Some(g)) => format!("floor at {} = {:.4} units (lowest joint), ground plane {:.4}", i.up, f, g),
+        (Some(f), Some(g)) => format!("floor at {} = {:.4} units (lowest joint), ground plane {:.4} units", i.up, f, g),
         _ => "no ground".to_string(),
     };
-    println!("  {} m per unit, up {}, gravity {} , {ground}", exact(i.unit_scale), i.up, exact(i.gravity));
+    let gravity_unit = if i.unit_scale == 1.0 { "units/s²" } else { "m/s²" };
+    println!("  {} m per unit, up {}, gravity {} {gravity_unit}, {ground}", exact(i.unit_scale), i.up, exact(i.gravity));
     println!("  frames {}..={} ({} measured), substeps {} (mean {:.2})", i.frame_range[0], i.frame_range[1], m.frames, i.substeps, i.mean_substeps);
     println!();
     println!("{:<22} {:>14} {:>14} {:>10}", "joint", "mean e² (u²)", "var (u⁴)", "mean mm");
@@ -168,7 +169,7 @@ pub fn run_simulate(args: SimulateArgs) -> Result<(), CliError> {
     };
     let overwrite = if args.force { Overwrite::Allow } else { Overwrite::Refuse };
     let file = args.capture.file.clone();
-    let inputs: Vec<&Path> = [Some(file.as_path()), args.sim.scenario.as_deref(), args.sim.params.as_deref()].into_iter().flatten().collect();
+    let inputs = args.sim.inputs(&file);
     let Simulated { capture, prepared, mut out } = simulate_capture(&args.capture, &config, record, &args.sim.source())?;
     out.metrics.wall_seconds = started.elapsed().as_secs_f64();
     if let Some(path) = &args.trace {

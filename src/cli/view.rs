@@ -55,9 +55,11 @@ fn screenshot(args: &ViewArgs) -> Result<Option<ScreenshotRequest>, CliError> {
     let Some(path) = &args.screenshot_out else { return Ok(None) };
     let secs = args.screenshot_after.unwrap_or(3.0);
     let after = Duration::try_from_secs_f64(secs).map_err(|e| CliError::BadInput(format!("--screenshot-after {secs}: {e}")))?;
-    check_output(path, args.force, &[&args.capture.file])?;
+    let inputs = args.sim.inputs(&args.capture.file);
+    check_output(path, args.force, &inputs)?;
     let overwrite = if args.force { Overwrite::Allow } else { Overwrite::Refuse };
-    Ok(Some(ScreenshotRequest { after, path: path.clone(), overwrite }))
+    let inputs = inputs.into_iter().map(Path::to_path_buf).collect();
+    Ok(Some(ScreenshotRequest { after, path: path.clone(), overwrite, inputs }))
 }
 
 /// Runs `mocapsim view`.

@@ -44,11 +44,13 @@ fn parse_args() -> Result<Option<ScreenshotRequest>, String> {
             after,
             path,
             overwrite: Overwrite::Allow,
+            inputs: Vec::new(),
         })),
         (None, Some(path)) => Ok(Some(ScreenshotRequest {
             after: Duration::from_secs(3),
             path,
             overwrite: Overwrite::Allow,
+            inputs: Vec::new(),
         })),
         (Some(_), None) => Err(format!("--screenshot-after needs --screenshot-out\n{USAGE}")),
     }

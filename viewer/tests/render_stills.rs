@@ -227,7 +227,7 @@ fn chain_playback_renders_and_saves_a_png() {
     assert!(count(&img, is_ghost) > 50);
     let dir = tempfile::tempdir().expect("temp dir");
     let path = dir.path().join("chain.png");
-    mocapsim_viewer::render::save_png(&img, &path).expect("save");
+    mocapsim_viewer::render::save_png(&img, &path, &[]).expect("save");
     if let Ok(keep) = std::env::var("MOCAPSIM_KEEP_STILL") {
         let _ = std::fs::copy(&path, keep);
     }

@@ -96,6 +96,8 @@ struct ViewerApp {
     /// Settings of the last simulation request.
     requested: SimConfig,
     playback: Option<Playback>,
+    /// Settings of the run in `playback`: what the BVH and metrics exports write.
+    shown: Option<SimConfig>,
     mean_series: Vec<[f64; 2]>,
     timeline: Timeline,
     view: View3d,
@@ -138,6 +140,7 @@ impl ViewerApp {
             requested: initial.clone(),
             settings: initial,
             playback: None,
+            shown: None,
             mean_series: Vec::new(),
             timeline: Timeline::default(),
             view: View3d::default(),
@@ -157,8 +160,12 @@ impl ViewerApp {
             match event {
                 Event::Progress(_) => {}
                 Event::Simulated {
-                    result: Ok(playback), ..
-                } => self.set_playback(playback),
+                    settings,
+                    result: Ok(playback),
+                } => {
+                    self.shown = Some(settings);
+                    self.set_playback(playback);
+                }
                 Event::Simulated {
                     settings,
                     result: Err(e),
@@ -213,9 +220,11 @@ impl ViewerApp {
 
     fn file_action(&mut self, action: FileAction) {
         let s = self.settings.clone();
+        // The exports write the run on screen, which may be older than the panel's settings.
+        let shown = self.shown.clone().unwrap_or_else(|| s.clone());
         match action {
-            FileAction::ExportBvh(path) => self.worker.run_task(Task::ExportBvh(s, path)),
-            FileAction::ExportMetrics(path) => self.worker.run_task(Task::ExportMetrics(s, path)),
+            FileAction::ExportBvh(path) => self.worker.run_task(Task::ExportBvh(shown, path)),
+            FileAction::ExportMetrics(path) => self.worker.run_task(Task::ExportMetrics(shown, path)),
             FileAction::LoadScenario(path) => self.worker.run_task(Task::LoadScenario(path)),
             FileAction::SaveScenario(path) => self.worker.run_task(Task::SaveScenario(s, path)),
             FileAction::SavePng(path) => {
@@ -226,11 +235,12 @@ impl ViewerApp {
                 };
                 let frame = self.view.scene(playback, self.timeline.index, self.selected);
                 let size = self.view.size_px;
+                let inputs: Vec<_> = self.info.source.iter().cloned().collect();
                 self.worker.run_task(Task::Custom(
                     "png".into(),
                     Box::new(move || {
                         render_stills(&[frame], size)
-                            .and_then(|image| save_png(&image, &path))
+                            .and_then(|image| save_png(&image, &path, &inputs.iter().map(|p| p.as_path()).collect::<Vec<_>>()))
                             .map(|()| format!("Saved still to {}", path.display()))
                             .map_err(|e| format!("PNG export failed: {e}"))
                     }),

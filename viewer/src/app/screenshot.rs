@@ -20,6 +20,8 @@ pub struct ScreenshotRequest {
     pub path: PathBuf,
     /// Whether an existing file at `path` may be replaced.
     pub overwrite: Overwrite,
+    /// Files the screenshot must never replace (the capture, the scenario).
+    pub inputs: Vec<PathBuf>,
 }
 
 /// Longest extra wait for a first playback before the screenshot is taken anyway.
@@ -63,7 +65,7 @@ impl Screenshot {
         match self.rx.try_recv() {
             Ok(image) => Some(
                 color_image_to_rgba(&image).and_then(|img| {
-                    write_png(&img, &self.request.path, self.request.overwrite, &[]).map_err(|e| e.to_string())
+                    write_png(&img, &self.request.path, self.request.overwrite, &self.request.inputs.iter().map(PathBuf::as_path).collect::<Vec<_>>()).map_err(|e| e.to_string())
                 }),
             ),
             Err(_) => {

@@ -91,7 +91,7 @@ pub fn settings_ui(
 fn gain_row(ui: &mut egui::Ui, label: &str, value: &mut Option<f64>, default: f64, speed: f64) {
     ui.label(label);
     let mut shown = value.unwrap_or_else(|| tidy(default));
-    let drag = egui::DragValue::new(&mut shown).speed(speed).range(0.0..=1.0e6).max_decimals(4);
+    let drag = egui::DragValue::new(&mut shown).speed(speed).range(0.0..=1.0e6).clamp_existing_to_range(false).max_decimals(4);
     let response = ui.add(drag);
     if response.changed() {
         *value = Some(shown);
@@ -131,7 +131,7 @@ fn joint_row(ui: &mut egui::Ui, config: &mut SimConfig, name: &str, selected: bo
     }
     let mut kv = settings::kv_scale(config, name);
     ui.horizontal(|ui| {
-        let drag = egui::DragValue::new(&mut kv).speed(0.01).range(0.0..=100.0);
+        let drag = egui::DragValue::new(&mut kv).speed(0.01).range(0.0..=100.0).clamp_existing_to_range(false);
         if ui.add(drag).changed() {
             settings::set_kv_scale(config, name, kv);
         }
@@ -148,7 +148,7 @@ fn joint_row(ui: &mut egui::Ui, config: &mut SimConfig, name: &str, selected: bo
         settings::set_locked(config, name, locked);
     }
     let mut mass = settings::mass(config, name);
-    let drag = egui::DragValue::new(&mut mass).speed(0.05).range(0.001..=1.0e4).suffix(" kg");
+    let drag = egui::DragValue::new(&mut mass).speed(0.05).range(0.001..=1.0e4).clamp_existing_to_range(false).suffix(" kg");
     if ui.add(drag).changed() {
         settings::set_mass(config, name, mass);
     }

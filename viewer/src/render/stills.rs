@@ -259,9 +259,10 @@ pub fn write_png(image: &RgbaImage, path: &Path, overwrite: Overwrite, inputs: &
     })
 }
 
-/// Saves `image` as PNG at `path`, atomically, replacing an existing file (see [`write_png`]).
-pub fn save_png(image: &RgbaImage, path: &Path) -> Result<(), RenderError> {
-    write_png(image, path, Overwrite::Allow, &[])
+/// Saves `image` as PNG at `path`, atomically, replacing an existing file but never one of
+/// `inputs` (see [`write_png`]).
+pub fn save_png(image: &RgbaImage, path: &Path, inputs: &[&Path]) -> Result<(), RenderError> {
+    write_png(image, path, Overwrite::Allow, inputs)
 }
 
 #[cfg(test)]
@@ -290,13 +291,17 @@ mod tests {
         let dir = tmp.path();
         let path = dir.join("still.png");
         let img = RgbaImage::from_pixel(3, 2, image::Rgba([10, 20, 30, 255]));
-        save_png(&img, &path).expect("saved");
+        save_png(&img, &path, &[]).expect("saved");
         let back = image::open(&path).expect("readable").to_rgba8();
         assert_eq!(back, img);
         let leftovers: Vec<_> = std::fs::read_dir(dir).expect("list").flatten().collect();
         assert_eq!(leftovers.len(), 1, "temporary file left behind");
         let bad = dir.join("missing-folder").join("x.png");
-        assert!(matches!(save_png(&img, &bad), Err(RenderError::Write { .. })));
+        assert!(matches!(save_png(&img, &bad, &[]), Err(RenderError::Write { .. })));
+        let capture = dir.join("capture.bvh");
+        std::fs::write(&capture, b"HIERARCHY").expect("write");
+        assert!(save_png(&img, &capture, &[&capture]).is_err(), "replaced an input");
+        assert_eq!(std::fs::read(&capture).expect("read"), b"HIERARCHY");
         let refused = write_png(&img, &path, Overwrite::Refuse, &[]).expect_err("overwrote");
         assert!(refused.to_string().contains("already exists"), "{refused}");
     }
