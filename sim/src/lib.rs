@@ -46,7 +46,7 @@ pub use metrics::{ErrorTracker, Growth, JointMetrics, Metrics, Worst};
 pub use params::{ParamsError, TunedParams};
 pub use prepared::PreparedCapture;
 pub use report::MetricsDoc;
-pub use run::{run, Record, RunInfo, RunOutput};
+pub use run::{run, run_with_progress, Record, RunInfo, RunOutput};
 pub use scaled_motion::ScaledMotion;
 pub use scenario::{Scenario, ScenarioError};
 pub use setup::{ConfigError, RunSetup, Substeps};

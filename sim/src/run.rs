@@ -117,6 +117,12 @@ fn joint_velocities(capture: &PreparedCapture, setup: &RunSetup) -> Vec<DVec3> {
 /// assert_eq!(out.metrics.frames, 111); // frames 2..=112 measured; frame 1 is the start
 /// ```
 pub fn run(capture: &PreparedCapture, config: &SimConfig, record: Record) -> Result<RunOutput, ConfigError> {
+    run_with_progress(capture, config, record, &|_| {})
+}
+
+/// [`run`], calling `progress` with the fraction of frames simulated (`0.0..=1.0`) about a
+/// hundred times over the run, e.g. for a progress bar.
+pub fn run_with_progress(capture: &PreparedCapture, config: &SimConfig, record: Record, progress: &dyn Fn(f32)) -> Result<RunOutput, ConfigError> {
     let started = std::time::Instant::now();
     let setup = RunSetup::new(config, capture)?;
     let velocities = joint_velocities(capture, &setup);
@@ -150,7 +156,13 @@ pub fn run(capture: &PreparedCapture, config: &SimConfig, record: Record) -> Res
         }
     };
     keep(&sim, &mut out);
+    let total = range.len().max(1);
+    let report_every = total.div_ceil(100);
+    progress(0.0);
     for k in range.start + 1..range.end {
+        if (k - range.start) % report_every == 0 {
+            progress((k - range.start) as f32 / total as f32);
+        }
         if sim.step(frame(k)).is_err() {
             break;
         }
@@ -160,6 +172,7 @@ pub fn run(capture: &PreparedCapture, config: &SimConfig, record: Record) -> Res
         }
         keep(&sim, &mut out);
     }
+    progress(1.0);
     out.metrics = sim.metrics(started.elapsed().as_secs_f64());
     out.info.mean_substeps = sim.substeps_used() as f64 / out.metrics.frames.max(1) as f64;
     Ok(out)

@@ -29,3 +29,18 @@ fn repeated_runs_are_bit_identical_on_one_thread_or_many() {
         assert!(parallel.iter().all(|p| *p == first), "{model:?} {controller:?}");
     }
 }
+
+#[test]
+fn progress_rises_from_zero_to_one_and_changes_nothing() {
+    let capture = capture();
+    let config = SimConfig::default();
+    let seen = std::cell::RefCell::new(Vec::new());
+    let out = mocapsim_sim::run_with_progress(&capture, &config, Record::default(), &|p| seen.borrow_mut().push(p)).unwrap();
+    let seen = seen.into_inner();
+    assert_eq!(seen.first(), Some(&0.0));
+    assert_eq!(seen.last(), Some(&1.0));
+    assert!(seen.windows(2).all(|w| w[0] <= w[1]), "{seen:?}");
+    assert!(seen.iter().filter(|p| **p > 0.0 && **p < 1.0).count() >= 40, "{} reports", seen.len());
+    assert!(seen.len() <= 103, "{} reports", seen.len());
+    assert_eq!(bits(&out.metrics), bits(&run(&capture, &config, Record::default()).unwrap().metrics));
+}

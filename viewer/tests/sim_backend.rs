@@ -115,3 +115,13 @@ fn exported_bvh_is_a_readable_capture_of_the_run() {
     let err = backend.export_bvh(&SimConfig::default(), FIXTURE.as_ref()).expect_err("overwrote the capture");
     assert!(err.contains("input"), "{err}");
 }
+
+#[test]
+fn simulating_reports_the_runs_progress() {
+    let backend = backend();
+    let seen = std::sync::Mutex::new(Vec::new());
+    backend.simulate(&SimConfig::default(), &|p| seen.lock().unwrap().push(p)).expect("simulate");
+    let seen = seen.into_inner().unwrap();
+    assert!(seen.iter().filter(|p| **p > 0.0 && **p < 1.0).count() >= 10, "only {seen:?}");
+    assert_eq!(seen.last(), Some(&1.0));
+}

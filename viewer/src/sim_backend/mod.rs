@@ -15,7 +15,7 @@ use std::sync::{Arc, Mutex};
 use mocapsim_bvh::{Capture, CaptureOptions, FrameCount, PositionChannels, TPosePolicy, UpAxis, write_bvh};
 use mocapsim_output::{Overwrite, write_bytes, write_file};
 use mocapsim_sim::export::simulated_bvh;
-use mocapsim_sim::{MetricsDoc, PreparedCapture, Record, RunOutput, Scenario, SimConfig, run};
+use mocapsim_sim::{MetricsDoc, PreparedCapture, Record, RunOutput, Scenario, SimConfig, run_with_progress};
 
 use crate::backend::{Backend, CaptureInfo};
 use crate::playback::Playback;
@@ -120,13 +120,18 @@ impl SimBackend {
 
     /// Simulates under `config`, or returns the last run if it had the same configuration.
     pub fn simulated(&self, config: &SimConfig) -> Result<Arc<Simulated>, String> {
+        self.simulated_with_progress(config, &|_| {})
+    }
+
+    /// [`Self::simulated`], reporting the fraction of frames simulated to `progress`.
+    pub fn simulated_with_progress(&self, config: &SimConfig, progress: &dyn Fn(f32)) -> Result<Arc<Simulated>, String> {
         if let Some(last) = self.last.lock().map_err(|_| poisoned())?.as_ref()
             && last.config == *config
         {
             return Ok(Arc::clone(last));
         }
         let loaded = self.capture_for(config)?;
-        let output = run(&loaded.prepared, config, RECORD).map_err(|e| e.to_string())?;
+        let output = run_with_progress(&loaded.prepared, config, RECORD, progress).map_err(|e| e.to_string())?;
         let simulated =
             Arc::new(Simulated { config: config.clone(), loaded, output: Arc::new(output) });
         *self.last.lock().map_err(|_| poisoned())? = Some(Arc::clone(&simulated));
@@ -135,7 +140,12 @@ impl SimBackend {
 
     /// The playback of a run under `config`.
     pub fn playback(&self, config: &SimConfig) -> Result<Playback, String> {
-        let simulated = self.simulated(config)?;
+        self.playback_with_progress(config, &|_| {})
+    }
+
+    /// [`Self::playback`], reporting the simulation's progress.
+    fn playback_with_progress(&self, config: &SimConfig, progress: &dyn Fn(f32)) -> Result<Playback, String> {
+        let simulated = self.simulated_with_progress(config, progress)?;
         let space = render_space(&simulated.loaded.prepared, &simulated.output, config)?;
         playback_from_run(&simulated.loaded.prepared, &simulated.output, &space)
     }
@@ -182,8 +192,7 @@ impl Backend for SimBackend {
     }
 
     fn simulate(&self, s: &SimConfig, progress: &dyn Fn(f32)) -> Result<Playback, String> {
-        progress(0.0);
-        let playback = self.playback(s)?;
+        let playback = self.playback_with_progress(s, progress)?;
         progress(1.0);
         Ok(playback)
     }
