@@ -3,7 +3,7 @@
 use super::capture_args::CaptureArgs;
 use super::sim_args::SimArgs;
 use super::CliError;
-use mocapsim::output::OutputError;
+use mocapsim::output::check_destination;
 use mocapsim::viewer::{run_viewer_with, CaptureSource, ScreenshotRequest, SimBackend, ViewerOptions};
 use mocapsim::output::Overwrite;
 use std::path::{Path, PathBuf};
@@ -41,14 +41,8 @@ pub fn capture_source(args: &CaptureArgs) -> CaptureSource {
 /// Refuses an output path that exists (without `force`) or is one of the inputs, before any
 /// work starts; the file itself is still written atomically later.
 pub fn check_output(path: &Path, force: bool, inputs: &[&Path]) -> Result<(), CliError> {
-    let same = |i: &Path| matches!((path.canonicalize(), i.canonicalize()), (Ok(a), Ok(b)) if a == b);
-    if inputs.iter().any(|i| same(i)) {
-        return Err(OutputError::IsInput(path.to_path_buf()).into());
-    }
-    if !force && path.exists() {
-        return Err(OutputError::Exists(path.to_path_buf()).into());
-    }
-    Ok(())
+    let overwrite = if force { Overwrite::Allow } else { Overwrite::Refuse };
+    Ok(check_destination(path, overwrite, inputs)?)
 }
 
 fn screenshot(args: &ViewArgs) -> Result<Option<ScreenshotRequest>, CliError> {

@@ -52,17 +52,24 @@ fn same_file(a: &Path, b: &Path) -> bool {
     }
 }
 
-/// Writes `path` through `fill`, atomically. `inputs` are files that must never be replaced.
-pub fn write_file<F>(path: &Path, overwrite: Overwrite, inputs: &[&Path], fill: F) -> Result<(), OutputError>
-where
-    F: FnOnce(&mut dyn Write) -> io::Result<()>,
-{
+/// Refuses `path` when it is one of `inputs`, or exists and `overwrite` is `Refuse`. [`write_file`]
+/// checks this itself; call it to refuse before long work whose result would be written there.
+pub fn check_destination(path: &Path, overwrite: Overwrite, inputs: &[&Path]) -> Result<(), OutputError> {
     if inputs.iter().any(|i| same_file(path, i)) {
         return Err(OutputError::IsInput(path.to_path_buf()));
     }
     if overwrite == Overwrite::Refuse && path.exists() {
         return Err(OutputError::Exists(path.to_path_buf()));
     }
+    Ok(())
+}
+
+/// Writes `path` through `fill`, atomically. `inputs` are files that must never be replaced.
+pub fn write_file<F>(path: &Path, overwrite: Overwrite, inputs: &[&Path], fill: F) -> Result<(), OutputError>
+where
+    F: FnOnce(&mut dyn Write) -> io::Result<()>,
+{
+    check_destination(path, overwrite, inputs)?;
     let io_err = |source| OutputError::Io { path: path.to_path_buf(), source };
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
