@@ -67,7 +67,7 @@ pub fn run_compare(args: CompareArgs) -> Result<(), CliError> {
             eprintln!("warning: {} diverged at frame {f}; compared over the frames before it", name.display());
         }
     }
-    let overwrite = if args.force { Overwrite::Allow } else { Overwrite::Refuse };
+    let overwrite = Overwrite::if_forced(args.force);
     let inputs = [args.base.as_path(), args.other.as_path(), args.capture.file.as_path()];
     if let Some(path) = &args.out {
         let doc = CompareDoc {

@@ -3,9 +3,9 @@
 
 use super::capture_args::CaptureArgs;
 use super::sim_args::SimArgs;
-use super::view::{capture_source, check_output};
+use super::view::capture_source;
 use super::CliError;
-use mocapsim::output::Overwrite;
+use mocapsim::output::{check_destination, Overwrite};
 use mocapsim::viewer::panels::{frame_indices, render_panels, PanelsError};
 use mocapsim::viewer::render::{write_png, Headless, RenderError};
 use mocapsim::viewer::SimBackend;
@@ -58,7 +58,9 @@ fn panels_error(e: PanelsError) -> CliError {
 pub fn run_render(args: RenderArgs) -> Result<(), CliError> {
     let config = args.sim.config()?;
     let inputs = args.sim.inputs(&args.capture.file);
-    check_output(&args.out, args.force, &inputs)?;
+    let overwrite = Overwrite::if_forced(args.force);
+    // Refused before the (slow) run; the file itself is written atomically at the end.
+    check_destination(&args.out, overwrite, &inputs)?;
     let backend = SimBackend::load(capture_source(&args.capture), &config).map_err(CliError::BadInput)?;
     // Frames outside the capture are refused before the (slower) run.
     let motion = backend.current().map_err(CliError::Failed)?.prepared.file_frames();
@@ -70,7 +72,6 @@ pub fn run_render(args: RenderArgs) -> Result<(), CliError> {
     frame_indices(&playback, &args.stills).map_err(panels_error)?;
     let gpu = Headless::open().map_err(|e| CliError::Failed(e.to_string()))?;
     let image = render_panels(&gpu, &playback, &args.stills, args.size).map_err(panels_error)?;
-    let overwrite = if args.force { Overwrite::Allow } else { Overwrite::Refuse };
     write_png(&image, &args.out, overwrite, &inputs).map_err(|e| CliError::Failed(e.to_string()))?;
     let (w, h) = image.dimensions();
     println!("{}: {} panel(s), {w}x{h} pixels, frames {} on {}", args.out.display(), args.stills.len(), join(&args.stills), gpu.adapter_name);

@@ -167,7 +167,7 @@ pub fn run_simulate(args: SimulateArgs) -> Result<(), CliError> {
         poses: args.positions_out.is_some() || args.out.is_some(),
         momenta: false,
     };
-    let overwrite = if args.force { Overwrite::Allow } else { Overwrite::Refuse };
+    let overwrite = Overwrite::if_forced(args.force);
     let file = args.capture.file.clone();
     let inputs = args.sim.inputs(&file);
     let Simulated { capture, prepared, mut out } = simulate_capture(&args.capture, &config, record, &args.sim.source())?;

@@ -203,7 +203,7 @@ pub fn run_tune(args: TuneArgs) -> Result<(), CliError> {
         MethodArg::NelderMead => vec![Method::NelderMead],
         MethodArg::Both => vec![Method::MonteCarlo, Method::NelderMead],
     };
-    let overwrite = if args.force { Overwrite::Allow } else { Overwrite::Refuse };
+    let overwrite = Overwrite::if_forced(args.force);
     if overwrite == Overwrite::Refuse {
         for p in [Some(&args.out), args.log.as_ref(), args.plot.as_ref()].into_iter().flatten() {
             if p.exists() {

@@ -38,20 +38,14 @@ pub fn capture_source(args: &CaptureArgs) -> CaptureSource {
     }
 }
 
-/// Refuses an output path that exists (without `force`) or is one of the inputs, before any
-/// work starts; the file itself is still written atomically later.
-pub fn check_output(path: &Path, force: bool, inputs: &[&Path]) -> Result<(), CliError> {
-    let overwrite = if force { Overwrite::Allow } else { Overwrite::Refuse };
-    Ok(check_destination(path, overwrite, inputs)?)
-}
-
 fn screenshot(args: &ViewArgs) -> Result<Option<ScreenshotRequest>, CliError> {
     let Some(path) = &args.screenshot_out else { return Ok(None) };
     let secs = args.screenshot_after.unwrap_or(3.0);
     let after = Duration::try_from_secs_f64(secs).map_err(|e| CliError::BadInput(format!("--screenshot-after {secs}: {e}")))?;
     let inputs = args.sim.inputs(&args.capture.file);
-    check_output(path, args.force, &inputs)?;
-    let overwrite = if args.force { Overwrite::Allow } else { Overwrite::Refuse };
+    let overwrite = Overwrite::if_forced(args.force);
+    // Refused before the window opens; the file itself is written atomically later.
+    check_destination(path, overwrite, &inputs)?;
     let inputs = inputs.into_iter().map(Path::to_path_buf).collect();
     Ok(Some(ScreenshotRequest { after, path: path.clone(), overwrite, inputs }))
 }

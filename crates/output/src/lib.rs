@@ -25,6 +25,13 @@ pub enum Overwrite {
     Refuse,
 }
 
+impl Overwrite {
+    /// `Allow` when `force` (a `--force` flag), else `Refuse`.
+    pub fn if_forced(force: bool) -> Overwrite {
+        if force { Overwrite::Allow } else { Overwrite::Refuse }
+    }
+}
+
 /// Why an output file was not written.
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {

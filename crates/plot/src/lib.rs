@@ -102,8 +102,8 @@ impl LinePlot {
         self.log_y && lo.is_finite() && hi / lo >= 100.0
     }
 
-    fn bounds(&self) -> Option<(f64, f64, f64, f64)> {
-        let log = self.log_axis();
+    /// The axes' ranges; `log` is [`Self::log_axis`].
+    fn bounds(&self, log: bool) -> Option<(f64, f64, f64, f64)> {
         let pts = self.series.iter().flat_map(|s| s.points.iter()).filter(|(x, y)| x.is_finite() && y.is_finite() && (!self.log_y || *y > 0.0));
         let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
         for &(x, y) in pts {
@@ -136,7 +136,8 @@ impl LinePlot {
     /// The plot as RGB pixels, `width × height`.
     pub fn to_rgb(&self, width: u32, height: u32) -> Result<Vec<u8>, PlotError> {
         register_font();
-        let (x0, x1, y0, y1) = self.bounds().ok_or(PlotError::Empty)?;
+        let log = self.log_axis();
+        let (x0, x1, y0, y1) = self.bounds(log).ok_or(PlotError::Empty)?;
         let mut buf = vec![0u8; width as usize * height as usize * 3];
         {
             let root = BitMapBackend::with_buffer(&mut buf, (width, height)).into_drawing_area();
@@ -173,7 +174,7 @@ impl LinePlot {
                     }
                 }};
             }
-            if self.log_axis() {
+            if log {
                 draw!(builder.build_cartesian_2d(x0..x1, (y0..y1).log_scale()).map_err(draw_err)?);
             } else {
                 draw!(builder.build_cartesian_2d(x0..x1, y0..y1).map_err(draw_err)?);
@@ -217,12 +218,12 @@ mod tests {
     fn a_log_axis_spans_whole_decades_and_only_when_the_data_do() {
         let decades = LinePlot { series: vec![Series::new("e", vec![(0.0, 0.92), (9.0, 0.0017)])], log_y: true, ..LinePlot::default() };
         assert!(decades.log_axis());
-        let (_, _, y0, y1) = decades.bounds().unwrap();
+        let (_, _, y0, y1) = decades.bounds(true).unwrap();
         assert_eq!((y0, y1), (0.001, 1.0));
         // Inside one decade a log axis would show at most one label: the axis is linear.
         let within_one = LinePlot { series: vec![Series::new("e", vec![(0.0, 0.92), (9.0, 0.17)])], log_y: true, ..LinePlot::default() };
         assert!(!within_one.log_axis());
-        let (_, _, y0, y1) = within_one.bounds().unwrap();
+        let (_, _, y0, y1) = within_one.bounds(false).unwrap();
         assert!(y0 < 0.17 && y0 >= 0.0 && y1 > 0.92 && y1 < 1.0, "{y0}..{y1}");
     }
 
