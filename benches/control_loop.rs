@@ -7,7 +7,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use mocapsim::bvh::{Capture, CaptureOptions};
-use mocapsim::sim::{run, JointFrame, PreparedCapture, Record, SimConfig, Simulation};
+use mocapsim::sim::{run, ControllerKind, JointFrame, PreparedCapture, Record, SimConfig, Simulation};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
@@ -22,12 +22,17 @@ fn capture() -> (String, PreparedCapture) {
 
 fn control_loop(c: &mut Criterion) {
     let (name, capture) = capture();
-    let config = SimConfig::default();
+    let pd = SimConfig::default();
+    let torque = SimConfig { controller: ControllerKind::Torque, ..SimConfig::default() };
     let frames = capture.frame_count();
     let frame = |k: usize| JointFrame { positions: capture.positions(k), rotations: Some(capture.rotations(k)), velocities: None };
     let mut g = c.benchmark_group("control_loop");
     g.throughput(Throughput::Elements(1));
-    g.bench_function(format!("one_frame/constrained/{name}"), |b| {
+    // The `torque` frame beside the `pd` one: the contact problem, the Newton–Euler pass, the
+    // link motors and its minimum of 4 substeps.
+    for (law, config) in [("pd", &pd), ("torque", &torque)] {
+    let id = if law == "pd" { format!("one_frame/constrained/{name}") } else { format!("one_frame/torque/{name}") };
+    g.bench_function(id, |b| {
         b.iter_custom(|iters| {
             let mut total = Duration::ZERO;
             let mut sim = Simulation::new(&capture, &config, frame(0)).expect("valid config");
@@ -45,11 +50,13 @@ fn control_loop(c: &mut Criterion) {
             total
         })
     });
+    }
     g.finish();
     let mut g = c.benchmark_group("whole_capture");
     g.sample_size(10);
     g.throughput(Throughput::Elements(frames as u64 - 1));
-    g.bench_function(format!("constrained/{name}"), |b| b.iter(|| black_box(run(&capture, &config, Record::default()).expect("valid").metrics.mean_sq_err)));
+    g.bench_function(format!("constrained/{name}"), |b| b.iter(|| black_box(run(&capture, &pd, Record::default()).expect("valid").metrics.mean_sq_err)));
+    g.bench_function(format!("torque/{name}"), |b| b.iter(|| black_box(run(&capture, &torque, Record::default()).expect("valid").metrics.mean_sq_err)));
     g.finish();
 }
 

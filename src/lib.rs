@@ -5,6 +5,7 @@
 //! - [`bvh`]: parsing, forward kinematics and writing of BVH captures;
 //! - [`sim`]: the Rapier-based controlled skeleton, controllers and error metrics;
 //! - [`tune`]: the Monte Carlo (Algorithm 1) and Nelder–Mead tuners;
+//! - [`gltf`]: glTF 2.0 export of captures and simulated motion;
 //! - [`plot`]: PNG line plots;
 //! - [`output`]: output files written atomically;
 //! - [`viewer`] (feature `viewer`, on by default): the desktop viewer and headless stills.
@@ -16,6 +17,7 @@
 //! ```
 
 pub use mocapsim_bvh as bvh;
+pub use mocapsim_gltf as gltf;
 pub use mocapsim_output as output;
 pub use mocapsim_plot as plot;
 pub use mocapsim_sim as sim;

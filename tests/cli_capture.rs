@@ -52,6 +52,26 @@ fn positions_json_and_out_file() {
 }
 
 #[test]
+fn positions_out_replaces_an_existing_file_only_with_force() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("p.csv");
+    let f = fixture("141_02.bvh");
+    let (f, o) = (f.to_str().unwrap(), out.to_str().unwrap());
+    std::fs::write(&out, "keep me\n").unwrap();
+    let refused = mocapsim(["positions", f, "--out", o]);
+    assert_eq!(refused.status.code(), Some(2), "{}", stderr(&refused));
+    let msg = stderr(&refused);
+    assert!(msg.contains(&format!("{o}: already exists (use --force to replace it)")), "{msg}");
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "keep me\n", "left unchanged");
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "no temporary file left behind");
+    let forced = mocapsim(["positions", f, "--out", o, "--force"]);
+    assert!(forced.status.success(), "{}", stderr(&forced));
+    let written = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(written, stdout(&mocapsim(["positions", f])), "replaced by the positions");
+    assert!(written.starts_with("frame,time,joint,x,y,z\n"));
+}
+
+#[test]
 fn malformed_input_is_a_located_error_with_exit_code_2_and_no_output_file() {
     let dir = tempfile::tempdir().unwrap();
     let bad = dir.path().join("bad.bvh");

@@ -6,7 +6,12 @@ fn main() {
     let file = std::env::args().nth(1).expect("file");
     let threshold: f64 = std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(0.5);
     let capture = PreparedCapture::new(&Capture::load(&file, CaptureOptions::default()).unwrap());
-    let config = SimConfig { ground: std::env::args().nth(3).is_none(), ..SimConfig::default() };
+    let controller = match std::env::var("CONTROLLER").as_deref() {
+        Ok("torque") => mocapsim_sim::ControllerKind::Torque,
+        Ok("paper") => mocapsim_sim::ControllerKind::Paper,
+        _ => mocapsim_sim::ControllerKind::Pd,
+    };
+    let config = SimConfig { ground: std::env::args().nth(3).is_none(), controller, ..SimConfig::default() };
     let frame = |k: usize| JointFrame { positions: capture.positions(k), rotations: Some(capture.rotations(k)), velocities: None };
     let mut sim = Simulation::new(&capture, &config, frame(0)).unwrap();
     let mm = sim.setup().metres_per_unit * 1000.0;

@@ -18,6 +18,7 @@
 //! it. A mass given for it is added as a point mass there, so the paper's zombie masses keep
 //! their meaning.
 
+use crate::anthropometry::{segment_masses, Segment};
 use crate::config::{BodyModel, ControllerKind};
 use crate::prepared::PreparedCapture;
 use crate::setup::{ConfigError, RunSetup};
@@ -29,6 +30,10 @@ use glam::Vec3;
 /// collision detection skips it. Under the paper's law, or with uncontrolled or locked joints,
 /// bodies leave their targets and every body collides.
 pub const GROUND_MARGIN: f64 = 0.25;
+
+/// Under the `torque` controller, a root sphere's inertia is that of a sphere of this
+/// fraction of the figure's height (about a pelvis's).
+pub const ROOT_INERTIA_FRACTION: f64 = 0.08;
 
 /// Bones shorter than this fraction of the figure's height count as zero-length.
 pub const ZERO_LENGTH_FRACTION: f64 = 1e-3;
@@ -67,6 +72,14 @@ pub struct BodySpec {
     pub controlled: bool,
     /// Whether it has a collider for the ground (see [`GROUND_MARGIN`]).
     pub ground_contact: bool,
+    /// The radius of the sphere whose inertia a sphere body has (its collision radius, but
+    /// for the `torque` controller's root: a pelvis-sized [`ROOT_INERTIA_FRACTION`] of the
+    /// figure's height, since it carries the pelvis's mass and is turned by joint torques).
+    pub inertia_radius: f32,
+    /// A heel: a ball collider of the body's radius at this point of the body frame (the
+    /// `torque` controller's feet, whose bone runs from the ankle to the toe and so would
+    /// stand on its toe alone; see [`heel_point`]).
+    pub heel: Option<Vec3>,
 }
 
 impl BodySpec {
@@ -187,7 +200,21 @@ impl BodyPlan {
                 Some(_) => BodyShape::Capsule { half: (capture.bone_offset[j] * scale * 0.5).as_vec3(), radius },
             };
             let ground_contact = needs_ground(capture, setup, base.unwrap_or(j), j);
-            let spec = BodySpec { joint: j, base, shape, shape_mass: mass.unwrap_or(1.0), extra_mass: 0.0, controlled: setup.joints[j].controlled, ground_contact };
+            let inertia_radius = match (base, setup.torque.is_some()) {
+                (None, true) => (ROOT_INERTIA_FRACTION * setup.figure_height) as f32,
+                _ => radius,
+            };
+            let spec = BodySpec {
+                joint: j,
+                base,
+                shape,
+                shape_mass: mass.unwrap_or(1.0),
+                extra_mass: 0.0,
+                controlled: setup.joints[j].controlled,
+                ground_contact,
+                inertia_radius,
+                heel: None,
+            };
             body_of_joint[j] = Some(bodies.len());
             reference.push(RefPoint { body: bodies.len(), local: spec.joint_point() });
             bodies.push(spec);
@@ -210,13 +237,74 @@ impl BodyPlan {
         } else {
             Vec::new()
         };
+        if let Some(torque) = &setup.torque {
+            anthropometric_masses(&mut bodies, capture, setup, torque.body_mass);
+            for b in bodies.iter_mut() {
+                b.heel = heel_point(b, capture, setup);
+            }
+        }
         Ok(BodyPlan { bodies, links, reference, body_of_joint })
     }
+
+    /// The body at the capture's root joint (joint 0).
+    pub fn root_body(&self) -> Option<usize> {
+        self.body_of_joint.first().copied().flatten()
+    }
 }
+
+/// Gives every body whose mass the configuration leaves open its de Leva share of
+/// `body_mass` (see [`crate::anthropometry`]); a mass given in `[masses]` replaces its body's
+/// share (so it adds to or takes from the figure), and point masses of zero-length joints add.
+fn anthropometric_masses(bodies: &mut [BodySpec], capture: &PreparedCapture, setup: &RunSetup, body_mass: f64) {
+    let classes: Vec<(Segment, f64)> = bodies
+        .iter()
+        .map(|b| {
+            let named = b.base.unwrap_or(b.joint);
+            let length = match b.shape {
+                BodyShape::Capsule { half, .. } => 2.0 * f64::from(half.length()),
+                // A root sphere stands for the pelvis: it takes a trunk share of its size.
+                BodyShape::Sphere { .. } => 2.0 * f64::from(b.inertia_radius),
+            };
+            (Segment::of_joint(&capture.names[named]), length)
+        })
+        .collect();
+    let shares = segment_masses(&classes, body_mass);
+    let floor = MIN_BODY_MASS_FRACTION * body_mass;
+    for (b, m) in bodies.iter_mut().zip(shares) {
+        if setup.joints[b.joint].mass.is_none() {
+            b.shape_mass = m.max(floor);
+        }
+    }
+}
+
+/// Where a foot's heel is, in the foot body's frame: the point on the floor under its ankle
+/// at the frame where the ankle is lowest (the foot flat in stance). Only for the first foot
+/// segment below the shank (its bone starts at a joint of the foot class whose parent is not
+/// one), and only with a ground.
+pub fn heel_point(body: &BodySpec, capture: &PreparedCapture, setup: &RunSetup) -> Option<Vec3> {
+    let ground = setup.ground?;
+    let ankle = body.base?;
+    let is_foot = |j: usize| Segment::of_joint(&capture.names[j]) == Segment::Foot;
+    if !is_foot(ankle) || capture.parent[ankle].is_some_and(is_foot) {
+        return None;
+    }
+    let floor = ground.floor;
+    let k = setup.frames.clone().min_by(|&a, &b| floor.height_of(capture.positions(a)[ankle]).total_cmp(&floor.height_of(capture.positions(b)[ankle])))?;
+    let p = capture.positions(k);
+    let heel = p[ankle] - floor.height_of(p[ankle]) * floor.normal;
+    let origin = (p[ankle] + p[body.joint]) * 0.5;
+    let local = capture.rotations(k)[ankle].inverse() * ((heel - origin) * setup.space.scale);
+    Some(local.as_vec3())
+}
+
+/// The lightest body the anthropometric split makes, as a fraction of the figure's mass:
+/// Rapier's solver holds links between bodies of mass ratios up to a few hundred.
+pub const MIN_BODY_MASS_FRACTION: f64 = 0.001;
 
 /// Whether the body spanning joints `a` to `b` may touch the ground (see [`GROUND_MARGIN`]).
 fn needs_ground(capture: &PreparedCapture, setup: &RunSetup, a: usize, b: usize) -> bool {
     let Some(ground) = setup.ground else { return false };
+    // Only `pd` holds every body on its target; `torque` lets the figure fall.
     let tracked = setup.params.controller == ControllerKind::Pd && setup.joints.iter().all(|j| j.controlled && !j.locked);
     if !tracked {
         return true;

@@ -42,14 +42,46 @@ pub enum ControllerKind {
     /// orientation with acceleration feed-forward (see [`crate::controller`]).
     #[default]
     Pd,
+    /// Joint torques only (equal and opposite on the two bodies of each link), pushed by the
+    /// ground, with an optional residual wrench on the root (see [`crate::torque`]). Needs the
+    /// constrained model.
+    Torque,
 }
 
 impl ControllerKind {
-    /// `paper` or `pd`.
+    /// `paper`, `pd` or `torque`.
     pub fn name(self) -> &'static str {
         match self {
             ControllerKind::Paper => "paper",
             ControllerKind::Pd => "pd",
+            ControllerKind::Torque => "torque",
+        }
+    }
+
+    /// True for the laws that push bodies by tracking targets with per-body PD terms (`pd`,
+    /// and `torque`, which turns the same per-body accelerations into joint torques).
+    pub fn tracks_pose(self) -> bool {
+        matches!(self, ControllerKind::Pd | ControllerKind::Torque)
+    }
+}
+
+/// How the floor under a capture is found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FloorFit {
+    /// A level floor at the capture's lowest joint position (the `pd` and `paper` default).
+    Lowest,
+    /// A plane, tilted if need be, through the positions where the feet stand still (the
+    /// `torque` default; see [`crate::floor`]).
+    Stance,
+}
+
+impl FloorFit {
+    /// `lowest` or `stance`.
+    pub fn name(self) -> &'static str {
+        match self {
+            FloorFit::Lowest => "lowest",
+            FloorFit::Stance => "stance",
         }
     }
 }
@@ -125,6 +157,28 @@ pub struct SimConfig {
     pub position_channels: PositionChannels,
     /// Whether a leading T-pose frame is dropped.
     pub tpose: TPosePolicy,
+    /// How the floor is found when `floor` is not given; `None` takes the controller's
+    /// default (`stance` for `torque`, `lowest` otherwise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub floor_fit: Option<FloorFit>,
+    /// `torque` only: a residual force and torque on the root body keep its balance (on by
+    /// default); off, only joint torques, gravity and the ground move the figure.
+    pub residual: bool,
+    /// `torque` only: the figure's total mass in kg, split over the bodies by de Leva's (1996)
+    /// segment fractions (where `masses` gives none).
+    pub body_mass: f64,
+    /// `torque` only: the largest joint torque any link may apply (N·m in metres); `None`: no
+    /// limit.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub torque_limit: Option<f64>,
+    /// `torque` only: per-joint torque limits (N·m) by the name of the joint where the link
+    /// sits; they override `torque_limit` there.
+    pub max_torque: BTreeMap<String, f64>,
+    /// `torque` only: the standard deviation (seconds) of the Gaussian that smooths the
+    /// capture's targets before the feed-forward is computed (a 1 mm jitter at 120 fps is a
+    /// 3 g acceleration); `None` takes [`TORQUE_DEFAULT_SMOOTHING`]; 0 turns it off.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target_smoothing: Option<f64>,
     /// A `tuned.json` whose parameters fill in what a scenario file leaves out (resolved by
     /// [`crate::Scenario::load`], relative to the scenario's folder; ignored by runs).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -154,6 +208,12 @@ impl Default for SimConfig {
             scale: Vec::new(),
             position_channels: PositionChannels::default(),
             tpose: TPosePolicy::default(),
+            floor_fit: None,
+            residual: true,
+            body_mass: DEFAULT_BODY_MASS,
+            torque_limit: None,
+            max_torque: BTreeMap::new(),
+            target_smoothing: None,
             params: None,
         }
     }
@@ -185,7 +245,7 @@ impl ControlParams {
             (ControllerKind::Paper, BodyModel::Independent) => (98.5331, 5),
             (ControllerKind::Paper, BodyModel::Skeleton) => (32.5875, 5),
             (ControllerKind::Paper, BodyModel::Constrained) => (24.1933, 3),
-            (ControllerKind::Pd, _) => (PD_DEFAULT_KF.min(PD_MAX_KF_PER_FPS / frame_time), 3),
+            (ControllerKind::Pd | ControllerKind::Torque, _) => (PD_DEFAULT_KF.min(PD_MAX_KF_PER_FPS / frame_time), 3),
         };
         ControlParams { controller, kf, kvc: 1.0, order, kp: kf * kf / 4.0 }
     }
@@ -196,6 +256,14 @@ pub const PD_DEFAULT_KF: f64 = 60.0;
 
 /// The largest default `pd` gain as a multiple of the frame rate.
 pub const PD_MAX_KF_PER_FPS: f64 = 0.75;
+
+/// The default figure mass of the `torque` controller (kg).
+pub const DEFAULT_BODY_MASS: f64 = 70.0;
+
+/// The default target smoothing of the `torque` controller (seconds): a Gaussian of 1/60 s
+/// standard deviation leaves a walk's joint paths within a millimetre and cuts the
+/// second-difference noise of a 120 fps capture by an order of magnitude.
+pub const TORQUE_DEFAULT_SMOOTHING: f64 = 1.0 / 60.0;
 
 impl SimConfig {
     /// The controller parameters for a capture stepped every `frame_time` seconds, with the
@@ -209,6 +277,19 @@ impl SimConfig {
             kvc: self.kvc.unwrap_or(d.kvc),
             order: self.order.unwrap_or(d.order),
             kp: self.kp.unwrap_or(kf * kf / 4.0),
+        }
+    }
+
+    /// The floor fit in force: the configured one, or the controller's default.
+    pub fn floor_fit(&self) -> FloorFit {
+        self.floor_fit.unwrap_or(if self.controller == ControllerKind::Torque { FloorFit::Stance } else { FloorFit::Lowest })
+    }
+
+    /// The target smoothing in force (seconds; 0 for controllers other than `torque`).
+    pub fn target_smoothing(&self) -> f64 {
+        match self.controller {
+            ControllerKind::Torque => self.target_smoothing.unwrap_or(TORQUE_DEFAULT_SMOOTHING),
+            _ => 0.0,
         }
     }
 }

@@ -127,7 +127,9 @@ impl Controller {
         Controller { params, gravity, h }
     }
 
-    /// True when the law commands torques (so the body's gyroscopic forces are cancelled).
+    /// True when the law commands torques on each body directly (so the body's gyroscopic
+    /// forces are cancelled). The `torque` law keeps them: it turns bodies through joint
+    /// torques that include the gyroscopic term.
     pub fn turns_bodies(&self) -> bool {
         self.params.controller == ControllerKind::Pd
     }
@@ -137,7 +139,7 @@ impl Controller {
         let kf = self.params.kf as f32;
         match self.params.controller {
             ControllerKind::Paper => kf * mass * (t.next.scaled_velocity() - state.velocity),
-            ControllerKind::Pd => {
+            ControllerKind::Pd | ControllerKind::Torque => {
                 let h = self.h;
                 let kp = self.params.kp as f32;
                 let v_c = t.current.velocity;
@@ -148,12 +150,22 @@ impl Controller {
         }
     }
 
+    /// The feed-forward part of [`Controller::angular_acceleration`] alone (the `torque` law
+    /// leaves the orientation feedback to its link motors), and the target angular velocity
+    /// over the step.
+    pub fn angular_feed_forward(&self, t: StepTargets<'_>, k: u32) -> (Vec3, Vec3) {
+        let h = self.h;
+        let back = rotation_step(t.prev.rotation, t.current.rotation, k);
+        let ahead = rotation_step(t.current.rotation, t.next.rotation, k);
+        ((ahead - back) / (h * h), ahead / h)
+    }
+
     /// Angular acceleration to command for the step in `k` substeps (multiply by the world
     /// inertia for the torque); zero for laws that do not turn bodies.
     pub fn angular_acceleration(&self, state: &BodyState, t: StepTargets<'_>, k: u32) -> Vec3 {
         match self.params.controller {
             ControllerKind::Paper => Vec3::ZERO,
-            ControllerKind::Pd => {
+            ControllerKind::Pd | ControllerKind::Torque => {
                 let h = self.h;
                 let back = rotation_step(t.prev.rotation, t.current.rotation, k);
                 let ahead = rotation_step(t.current.rotation, t.next.rotation, k);

@@ -1,6 +1,14 @@
-//! Writing a simulated motion back to BVH: the original hierarchy, offsets, channel order and
+//! Writing a simulated motion back to BVH: the original hierarchy, rotation channel orders and
 //! frame time, with new channel values whose forward kinematics reproduce the simulated joint
 //! positions.
+//!
+//! Readers disagree on position channels: Blender's importer takes their values in place of
+//! the OFFSET, three.js adds them to it. So the export writes no joint whose reading depends on
+//! that: a root with position channels gets a zero OFFSET and its world translation in the
+//! channels; a joint that moves relative to its parent (a floating one) a zero OFFSET and its
+//! local translation in the channels (all three axes); every other joint its constant local
+//! translation as the OFFSET and rotation channels only (constant position channels are
+//! dropped). `replace` and `add` then give the same positions.
 //!
 //! Per frame, every joint's world rotation starts from a prior: the orientation of the
 //! capsules that start at it (skeleton models), or the capture's own rotation when no body
@@ -8,9 +16,9 @@
 //! is then turned so that its bone points at the simulated child joint — measured from the
 //! parent's re-computed position, so errors do not add up along chains — by the shortest
 //! swing for one bone (keeping the prior's twist) and by a least-squares fit (Kabsch) for
-//! several. Roots and joints with position channels get the translation that puts them where
-//! the simulation has them. Rotations go back into each joint's own channel order, unwrapped
-//! by whole turns towards the capture's own values so curves stay continuous in an editor.
+//! several. Moving joints get the translation that puts them where the simulation has them.
+//! Rotations go back into each joint's own channel order, unwrapped by whole turns towards the
+//! capture's own values so curves stay continuous in an editor.
 //!
 //! When the run starts right after a dropped T-pose frame, that frame is kept as frame 0, so
 //! the exported file numbers its frames like the original.
@@ -18,7 +26,7 @@
 use crate::prepared::PreparedCapture;
 use crate::run::RunOutput;
 use glam::{DMat3, DQuat, DVec3, EulerRot};
-use mocapsim_bvh::{Axis, Bvh, Capture, Channel, Motion, PositionChannels};
+use mocapsim_bvh::{channel_rotation, Axis, Bvh, Capture, Channel, Joint, Motion, Skeleton};
 use rapier3d::na;
 
 /// Why a simulated run cannot be exported.
@@ -131,8 +139,68 @@ fn rotation_angles(axes: &[Axis], local: DQuat, previous: &[f64]) -> Vec<f64> {
     angles.iter().zip(previous).map(|(a, p)| unwrap_towards(a.to_degrees(), *p)).collect()
 }
 
+/// How a joint's translation is written.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Translation {
+    /// Constant relative to its parent: written as the OFFSET, no position channels.
+    Fixed(DVec3),
+    /// Moving (a root with position channels, a floating joint): zero OFFSET on the axes with a
+    /// channel, and absolute translation values in all three position channels.
+    Moving,
+}
+
+/// The exported hierarchy: each joint's OFFSET and channels under its [`Translation`] rule;
+/// rotation channels keep their order, End Sites their offsets.
+fn exported_skeleton(sk: &Skeleton, rules: &[Option<Translation>]) -> Result<Skeleton, ExportError> {
+    let mut column = 0;
+    let mut joints = Vec::with_capacity(sk.len());
+    for (joint, rule) in sk.joints().iter().zip(rules) {
+        let (offset, channels) = match rule {
+            None => (joint.offset, Vec::new()),
+            Some(Translation::Fixed(t)) => (*t, joint.channels.iter().copied().filter(|c| c.is_rotation()).collect()),
+            Some(Translation::Moving) => (DVec3::ZERO, moving_channels(&joint.channels)),
+        };
+        joints.push(Joint { name: joint.name.clone(), kind: joint.kind, parent: joint.parent, offset, channels, first_channel: column });
+        column += joints.last().map_or(0, |j: &Joint| j.channels.len());
+    }
+    Skeleton::new(joints).map_err(ExportError::Mismatch)
+}
+
+/// A moving joint's channels: its own, with any missing position axes added after its last
+/// position channel (so every reader takes the whole translation from the channels; Blender
+/// reads a missing one as zero, not as the OFFSET).
+fn moving_channels(channels: &[Channel]) -> Vec<Channel> {
+    let missing: Vec<Channel> = [Axis::X, Axis::Y, Axis::Z].into_iter().map(Channel::Position).filter(|c| !channels.contains(c)).collect();
+    let last = channels.iter().rposition(|c| c.is_position()).map_or(0, |i| i + 1);
+    let mut out = channels[..last].to_vec();
+    out.extend(missing);
+    out.extend_from_slice(&channels[last..]);
+    out
+}
+
+/// One exported motion row: per joint its translation (used by moving joints) and its rotation
+/// channels' angles in order.
+fn exported_row(sk: &Skeleton, rows: &[(DVec3, Vec<f64>)], out: &mut Vec<f64>) {
+    for (joint, (translation, angles)) in sk.joints().iter().zip(rows) {
+        let mut angles = angles.iter();
+        for c in &joint.channels {
+            out.push(match c {
+                Channel::Position(axis) => translation[axis.index()],
+                Channel::Rotation(_) => angles.next().copied().unwrap_or(0.0),
+            });
+        }
+    }
+}
+
 /// A BVH of the simulated motion for `capture` (the run `output` on `prepared`, recorded with
 /// poses).
+///
+/// The file reads the same under every position-channel rule: a root with position channels
+/// gets a zero OFFSET and its world translation in the channels; a joint that moves relative
+/// to its parent (a floating one) a zero OFFSET and its local translation in the channels; every
+/// other joint its constant local translation as the OFFSET and rotation channels only.
+/// Blender's importer (values in place of the OFFSET), three.js's (values added to it) and our
+/// own parser so see the same motion.
 pub fn simulated_bvh(capture: &Capture, prepared: &PreparedCapture, output: &RunOutput) -> Result<Bvh, ExportError> {
     if output.positions.is_empty() || output.poses.is_empty() {
         return Err(ExportError::NoPoses);
@@ -144,7 +212,26 @@ pub fn simulated_bvh(capture: &Capture, prepared: &PreparedCapture, output: &Run
         return Err(ExportError::Mismatch(format!("{} joints in the capture, {} in the run", entries.len(), output.positions[0].len())));
     }
     let kin = capture.kinematics();
-    let joint_of_entry = |e: usize| entries.iter().position(|&x| x == e);
+    let mut joint_of_entry: Vec<Option<usize>> = vec![None; sk.len()];
+    for (j, &e) in entries.iter().enumerate() {
+        joint_of_entry[e] = Some(j);
+    }
+    let rules: Vec<Option<Translation>> = joint_of_entry
+        .iter()
+        .enumerate()
+        .map(|(e, j)| {
+            j.map(|j| {
+                let joint = sk.joint(e);
+                let has_position = joint.channels.iter().any(|c| c.is_position());
+                if has_position && (joint.parent.is_none() || prepared.floating[j]) {
+                    Translation::Moving
+                } else {
+                    Translation::Fixed(if has_position { prepared.bone_offset[j] } else { joint.offset })
+                }
+            })
+        })
+        .collect();
+    let new_sk = exported_skeleton(sk, &rules)?;
     // Bodies that start at each joint (their orientations are its rotation's prior), and the
     // child joints whose bones its rotation must aim (not zero-length, not floating).
     let mut based: Vec<Vec<usize>> = vec![Vec::new(); entries.len()];
@@ -159,10 +246,19 @@ pub fn simulated_bvh(capture: &Capture, prepared: &PreparedCapture, output: &Run
             aimed[p].push(c);
         }
     }
-    let mut values: Vec<f64> = Vec::with_capacity((output.frames.len() + 1) * sk.channel_count());
+    let rotation_values = |joint: &Joint, row: &[f64]| -> Vec<f64> {
+        joint.channels.iter().zip(&row[joint.channel_columns()]).filter(|(c, _)| c.is_rotation()).map(|(_, v)| *v).collect()
+    };
+    let mut values: Vec<f64> = Vec::with_capacity((output.frames.len() + 1) * new_sk.channel_count());
+    let mut locals: Vec<(DVec3, Vec<f64>)> = vec![(DVec3::ZERO, Vec::new()); sk.len()];
     let prepend_tpose = capture.tpose_dropped() && output.frames.first() == Some(&capture.first_frame);
     if prepend_tpose {
-        values.extend_from_slice(bvh.motion.frame(0));
+        // The capture's own T-pose frame, its translations read under the capture's rule.
+        let row = bvh.motion.frame(0);
+        for (e, joint) in sk.joints().iter().enumerate() {
+            locals[e] = (kin.local_transform(e, row).0, rotation_values(joint, row));
+        }
+        exported_row(&new_sk, &locals, &mut values);
     }
     let mut world_rot = vec![DQuat::IDENTITY; sk.len()];
     let mut world_pos = vec![DVec3::ZERO; sk.len()];
@@ -170,23 +266,24 @@ pub fn simulated_bvh(capture: &Capture, prepared: &PreparedCapture, output: &Run
         let original = bvh.motion.frame(frame);
         let sim_pos = &output.positions[k];
         let poses = &output.poses[k];
-        let mut row = original.to_vec();
         for (e, joint) in sk.joints().iter().enumerate() {
             let (parent_pos, parent_rot) = match joint.parent {
                 Some(p) => (world_pos[p], world_rot[p]),
                 None => (DVec3::ZERO, DQuat::IDENTITY),
             };
-            let Some(j) = joint_of_entry(e) else {
+            let (Some(j), Some(rule)) = (joint_of_entry[e], rules[e]) else {
                 // End Sites: fixed offsets on their joint.
                 world_pos[e] = parent_pos + parent_rot * joint.offset;
                 world_rot[e] = parent_rot;
                 continue;
             };
-            let (t_orig, r_orig) = kin.local_transform(e, original);
-            let has_position = joint.channels.iter().any(|c| c.is_position());
-            // Translation: the simulated position when the joint can move, else the FK one.
-            let translation = if has_position { parent_rot.inverse() * (sim_pos[j] - parent_pos) } else { t_orig };
+            // Translation: the simulated position when the joint moves, else its constant one.
+            let translation = match rule {
+                Translation::Moving => parent_rot.inverse() * (sim_pos[j] - parent_pos),
+                Translation::Fixed(t) => t,
+            };
             let position = parent_pos + parent_rot * translation;
+            let (_, r_orig) = kin.local_transform(e, original);
             let prior_bodies: Vec<DQuat> = based[j].iter().map(|&b| poses[b].rotation).collect();
             let prior = mean_rotation(&prior_bodies).unwrap_or(parent_rot * r_orig);
             let bones: Vec<(DVec3, DVec3)> = aimed[j].iter().map(|&c| (prepared.bone_offset[c], sim_pos[c] - position)).collect();
@@ -195,29 +292,21 @@ pub fn simulated_bvh(capture: &Capture, prepared: &PreparedCapture, output: &Run
                 [(rest, target)] => swing(prior * *rest, *target) * prior,
                 many => kabsch(many).unwrap_or_else(|| swing(prior * many[0].0, many[0].1) * prior),
             };
-            world_pos[e] = position;
-            world_rot[e] = rotation;
             let local = (parent_rot.inverse() * rotation).normalize();
-            let cols = joint.channel_columns();
             let rot_axes: Vec<Axis> = joint.channels.iter().filter(|c| c.is_rotation()).map(|c| c.axis()).collect();
-            let rot_prev: Vec<f64> = joint.channels.iter().zip(&original[cols.clone()]).filter(|(c, _)| c.is_rotation()).map(|(_, v)| *v).collect();
-            let mut angles = rotation_angles(&rot_axes, local, &rot_prev).into_iter();
-            let rule = kin.position_rule(e).unwrap_or(PositionChannels::Replace);
-            for (c, col) in joint.channels.iter().zip(cols) {
-                row[col] = match c {
-                    Channel::Rotation(_) => angles.next().unwrap_or(row[col]),
-                    Channel::Position(axis) => {
-                        let v = translation[axis.index()];
-                        if rule == PositionChannels::Add { v - joint.offset[axis.index()] } else { v }
-                    }
-                };
-            }
+            let angles = rotation_angles(&rot_axes, local, &rotation_values(joint, original));
+            // What a reader composes from the written angles (exactly `rotation` with three
+            // rotation channels), so that children are placed from the same frame.
+            let written = angles.iter().zip(&rot_axes).fold(DQuat::IDENTITY, |q, (a, axis)| q * channel_rotation(Channel::Rotation(*axis), *a));
+            world_pos[e] = position;
+            world_rot[e] = (parent_rot * written).normalize();
+            locals[e] = (translation, angles);
         }
-        values.extend_from_slice(&row);
+        exported_row(&new_sk, &locals, &mut values);
     }
-    let motion = Motion::new(bvh.motion.frame_time(), sk.channel_count(), values)
+    let motion = Motion::new(bvh.motion.frame_time(), new_sk.channel_count(), values)
         .ok_or_else(|| ExportError::Mismatch("channel count".into()))?;
-    Ok(Bvh { skeleton: sk.clone(), motion })
+    Ok(Bvh { skeleton: new_sk, motion })
 }
 
 #[cfg(test)]

@@ -4,7 +4,8 @@
 //! simulated copy of it comes out, with numbers that say how faithful it is ([`Metrics`]).
 //!
 //! - [`BodyModel`]: independent spheres, a skeleton of capsules, or the constrained skeleton.
-//! - [`ControllerKind`]: the paper's proportional velocity law, or the default `pd` tracker.
+//! - [`ControllerKind`]: the paper's proportional velocity law, the default `pd` tracker, or
+//!   `torque`: joint torques only, pushed by the ground ([`torque`]).
 //! - [`CentralDifference`]: the ∇(n) target velocities; [`Welford`]: the online statistics.
 //! - [`Simulation`]: one frame at a time, for game loops and live sources; [`run`]: a whole
 //!   capture.
@@ -20,14 +21,17 @@
 //! println!("mean squared error {:.3} units²", out.metrics.mean_sq_err);
 //! ```
 
+pub mod anthropometry;
 pub mod body_plan;
 mod central_difference;
 pub mod config;
 pub mod controller;
 pub mod export;
+pub mod floor;
 pub mod forces;
 mod metrics;
 mod params;
+pub mod physics_metrics;
 mod prepared;
 mod report;
 mod run;
@@ -35,13 +39,17 @@ mod scaled_motion;
 mod scenario;
 pub mod setup;
 mod simulation;
+mod smoothing;
 mod space;
+pub mod torque;
 mod welford;
 mod world;
 
 pub use body_plan::{BodyPlan, BodyShape, BodySpec, LinkSpec};
 pub use central_difference::{CentralDifference, ORDERS};
-pub use config::{BodyModel, ControlParams, ControllerKind, KvScale, SimConfig};
+pub use config::{BodyModel, ControlParams, ControllerKind, FloorFit, KvScale, SimConfig};
+pub use floor::FloorPlane;
+pub use physics_metrics::{ContactMetrics, ExternalWrench, Plausibility, PlausibilityStats};
 pub use metrics::{ErrorTracker, Growth, JointMetrics, Metrics, Worst};
 pub use params::{ParamsError, TunedParams};
 pub use prepared::PreparedCapture;

@@ -3,6 +3,7 @@
 //! then averages over joints; plus the worst joint and frame, the error's growth over time and
 //! the largest gap between linked bodies.
 
+use crate::physics_metrics::{ContactMetrics, ExternalWrench, Plausibility};
 use crate::welford::Welford;
 use serde::{Deserialize, Serialize};
 
@@ -19,6 +20,16 @@ pub struct JointMetrics {
     pub mpjpe_mm: f64,
     /// Largest squared error (BVH units²).
     pub max_sq_err: f64,
+    /// RMS over frames of the torque the links at this joint applied (N·m in metres; `null`
+    /// when the controller applies no joint torques or no link sits at the joint).
+    #[serde(default)]
+    pub torque_rms_nm: Option<f64>,
+    /// Largest torque a link at this joint applied.
+    #[serde(default)]
+    pub torque_peak_nm: Option<f64>,
+    /// Frames where a link at this joint was cut to its torque limit.
+    #[serde(default)]
+    pub torque_limited_frames: usize,
 }
 
 /// The worst single error of a run.
@@ -64,6 +75,21 @@ pub struct Metrics {
     pub diverged: bool,
     /// File frame number where divergence was detected.
     pub diverged_at_frame: Option<usize>,
+    /// The first file frame where the root was more than 0.5 m from its target: the figure
+    /// fell, and the run stopped there (`null` when it did not).
+    #[serde(default)]
+    pub fell_at_frame: Option<usize>,
+    /// The external force and torque the controller applied ("hand of god"): every body's
+    /// for `pd` and `paper`, the root's residual for `torque`.
+    #[serde(default)]
+    pub external_wrench: ExternalWrench,
+    /// What the ground carried.
+    #[serde(default)]
+    pub contact: ContactMetrics,
+    /// Penetration, floating and foot skating of the simulation and of the capture against the
+    /// run's floor (`null` without a ground).
+    #[serde(default)]
+    pub plausibility: Option<Plausibility>,
     /// Number of frames the error was measured on (every simulated frame after the first).
     pub frames: usize,
     /// Wall-clock seconds of the whole run.
@@ -144,6 +170,9 @@ impl ErrorTracker {
                 var: self.joints[j].variance(),
                 mpjpe_mm: self.abs_sum[j] / n * self.mm_per_unit,
                 max_sq_err: self.max_sq[j],
+                torque_rms_nm: None,
+                torque_peak_nm: None,
+                torque_limited_frames: 0,
             })
             .collect();
         let third = self.per_frame.len() / 3;
@@ -154,6 +183,10 @@ impl ErrorTracker {
             max_joint_gap_mm: has_links.then_some(self.max_gap * self.mm_per_unit),
             diverged: diverged_at.is_some(),
             diverged_at_frame: diverged_at,
+            fell_at_frame: None,
+            external_wrench: ExternalWrench::default(),
+            contact: ContactMetrics::default(),
+            plausibility: None,
             frames: self.frames(),
             wall_seconds,
             worst: self.worst.map(|(e, j, f)| Worst { joint: names[j].clone(), frame: f, sq_err: e }),

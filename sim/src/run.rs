@@ -5,7 +5,8 @@ use crate::config::SimConfig;
 use crate::metrics::Metrics;
 use crate::prepared::PreparedCapture;
 use crate::setup::{ConfigError, RunSetup};
-use crate::simulation::{BodyPose, JointFrame, Simulation};
+use crate::simulation::{BodyPose, FramePhysics, JointFrame, Simulation};
+use crate::smoothing::SmoothedMotion;
 use glam::{DVec3, Vec3};
 use serde::Serialize;
 
@@ -65,6 +66,18 @@ pub struct RunInfo {
     pub substeps: String,
     /// Mean physics substeps per simulated frame.
     pub mean_substeps: f64,
+    /// How the floor was found: `lowest`, `stance`, or `given` (`null` with the ground off).
+    pub floor_fit: Option<&'static str>,
+    /// The floor's tilt from level, degrees (`null` with the ground off).
+    pub floor_tilt_deg: Option<f64>,
+    /// The floor plane's unit normal, file axes (`null` with the ground off).
+    pub floor_normal: Option<[f64; 3]>,
+    /// The total mass of the bodies (kg when simulating in metres).
+    pub body_mass: f64,
+    /// `torque`: whether the root got a residual wrench (`null` for the other laws).
+    pub residual: Option<bool>,
+    /// `torque`: the target smoothing, seconds (`null` for the other laws).
+    pub target_smoothing: Option<f64>,
 }
 
 /// Everything a whole-capture run produced.
@@ -86,17 +99,36 @@ pub struct RunOutput {
     pub momenta: Vec<Vec<(Vec3, Vec3)>>,
     /// Masses of the bodies, in body order, and the joint each belongs to.
     pub bodies: Vec<(usize, f64)>,
+    /// `[frame]` ground reaction, external wrench and joint torques, from the second frame on
+    /// (with `trace`).
+    pub physics: Vec<FramePhysics>,
+}
+
+/// Where a run's targets come from: the capture, or its smoothed copy.
+struct TargetSource<'a> {
+    capture: &'a PreparedCapture,
+    smoothed: Option<&'a SmoothedMotion>,
+}
+
+impl TargetSource<'_> {
+    fn positions(&self, k: usize) -> &[DVec3] {
+        self.smoothed.map_or_else(|| self.capture.positions(k), |s| s.positions(k))
+    }
+
+    fn rotations(&self, k: usize) -> &[glam::DQuat] {
+        self.smoothed.map_or_else(|| self.capture.rotations(k), |s| s.rotations(k))
+    }
 }
 
 /// Joint velocities (units/s) by the setup's central difference, for every motion frame.
-fn joint_velocities(capture: &PreparedCapture, setup: &RunSetup) -> Vec<DVec3> {
-    let n = capture.joint_count();
-    let frames = capture.frame_count();
-    let dt = capture.frame_time;
+fn joint_velocities(source: &TargetSource<'_>, setup: &RunSetup) -> Vec<DVec3> {
+    let n = source.capture.joint_count();
+    let frames = source.capture.frame_count();
+    let dt = source.capture.frame_time;
     let mut v = Vec::with_capacity(frames * n);
     for k in 0..frames {
         for j in 0..n {
-            v.push(setup.difference.derivative_with(frames, dt, k, |i| capture.positions(i)[j]));
+            v.push(setup.difference.derivative_with(frames, dt, k, |i| source.positions(i)[j]));
         }
     }
     v
@@ -125,11 +157,15 @@ pub fn run(capture: &PreparedCapture, config: &SimConfig, record: Record) -> Res
 pub fn run_with_progress(capture: &PreparedCapture, config: &SimConfig, record: Record, progress: &dyn Fn(f32)) -> Result<RunOutput, ConfigError> {
     let started = std::time::Instant::now();
     let setup = RunSetup::new(config, capture)?;
-    let velocities = joint_velocities(capture, &setup);
+    // The `torque` law's feed-forward comes from smoothed targets; errors stay measured
+    // against the capture itself.
+    let smoothed = setup.torque.as_ref().filter(|t| t.smoothing > 0.0).map(|t| SmoothedMotion::new(capture, t.smoothing));
+    let source = TargetSource { capture, smoothed: smoothed.as_ref() };
+    let velocities = joint_velocities(&source, &setup);
     let n = capture.joint_count();
     let frame = |k: usize| JointFrame {
-        positions: capture.positions(k),
-        rotations: Some(capture.rotations(k)),
+        positions: source.positions(k),
+        rotations: Some(source.rotations(k)),
         velocities: Some(&velocities[k * n..(k + 1) * n]),
     };
     let range = setup.frames.clone();
@@ -145,6 +181,7 @@ pub fn run_with_progress(capture: &PreparedCapture, config: &SimConfig, record: 
         positions: Vec::new(),
         momenta: Vec::new(),
         bodies: sim.plan().bodies.iter().map(|b| (b.joint, b.mass())).collect(),
+        physics: Vec::new(),
     };
     let keep = |sim: &Simulation, out: &mut RunOutput| {
         if record.poses {
@@ -163,14 +200,18 @@ pub fn run_with_progress(capture: &PreparedCapture, config: &SimConfig, record: 
         if (k - range.start) % report_every == 0 {
             progress((k - range.start) as f32 / total as f32);
         }
-        if sim.step(frame(k)).is_err() {
+        let Ok(report) = sim.step_towards(frame(k), capture.positions(k)) else {
             break;
-        }
+        };
         out.frames.push(sim.frame());
         if record.trace {
             out.trace.push(sim.sq_errors().iter().map(|&e| e as f32).collect());
+            out.physics.push(sim.frame_physics().clone());
         }
         keep(&sim, &mut out);
+        if report.fell {
+            break;
+        }
     }
     progress(1.0);
     out.metrics = sim.metrics(started.elapsed().as_secs_f64());
@@ -207,5 +248,11 @@ fn run_info(capture: &PreparedCapture, setup: &RunSetup, sim: &Simulation) -> Ru
             crate::setup::Substeps::Fixed(k) => k.to_string(),
         },
         mean_substeps: 0.0,
+        floor_fit: setup.ground.map(|g| if g.given { "given" } else { g.floor.fit.name() }),
+        floor_tilt_deg: setup.ground.map(|g| g.floor.tilt_degrees(setup.space.up)),
+        floor_normal: setup.ground.map(|g| g.floor.normal.to_array()),
+        body_mass: sim.total_mass(),
+        residual: setup.torque.as_ref().map(|t| t.residual),
+        target_smoothing: setup.torque.as_ref().map(|t| t.smoothing),
     }
 }

@@ -1,7 +1,8 @@
 //! Validation: a [`SimConfig`] checked against a capture and turned into index-based settings.
 //! Every error names the configuration key at fault.
 
-use crate::config::{BodyModel, ControlParams, SimConfig};
+use crate::config::{BodyModel, ControlParams, ControllerKind, FloorFit, SimConfig};
+use crate::floor::{fit_stance, FloorPlane};
 use crate::central_difference::{CentralDifference, ORDERS};
 use crate::prepared::PreparedCapture;
 use crate::space::SimSpace;
@@ -61,12 +62,32 @@ pub struct ScaleSetup {
 /// The ground plane in simulation coordinates.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GroundSetup {
-    /// Plane height along up, simulation units.
+    /// The ground plane's offset along `normal`, simulation units (one body radius below the
+    /// floor, so bodies at their lowest just touch it).
     pub height: f32,
+    /// The ground plane's unit normal (simulation axes; the up vector for a level floor).
+    pub normal: glam::Vec3,
     /// Friction coefficient.
     pub friction: f32,
-    /// The capture's floor along up in BVH units (the lowest joint position, or as configured).
+    /// The floor's height along up under the figure's starting point, in BVH units.
     pub floor_units: f64,
+    /// The floor plane the joints stand on, file coordinates.
+    pub floor: FloorPlane,
+    /// The floor height was given (`floor`), not found.
+    pub given: bool,
+}
+
+/// The `torque` controller's settings after validation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TorqueSetup {
+    /// A residual wrench on the root keeps balance.
+    pub residual: bool,
+    /// The figure's mass, kg.
+    pub body_mass: f64,
+    /// Per joint, the largest torque a link at that joint may apply (simulation units).
+    pub max_torque: Vec<Option<f64>>,
+    /// Standard deviation of the target smoothing, seconds.
+    pub smoothing: f64,
 }
 
 /// A validated, index-based run configuration.
@@ -98,6 +119,8 @@ pub struct RunSetup {
     pub body_radius: f64,
     /// The figure's height, simulation units.
     pub figure_height: f64,
+    /// The `torque` controller's settings (`None` for the other laws).
+    pub torque: Option<TorqueSetup>,
 }
 
 /// Body radius as a fraction of the figure's height (3 cm on a 1.7 m figure).
@@ -107,6 +130,25 @@ impl RunSetup {
     /// Checks `config` against `capture`.
     pub fn new(config: &SimConfig, capture: &PreparedCapture) -> Result<RunSetup, ConfigError> {
         let params = config.control_params(capture.frame_time);
+        if config.controller == ControllerKind::Torque && config.model != BodyModel::Constrained {
+            return Err(invalid(
+                "controller",
+                format!(
+                    "`torque` needs the constrained model (got `{}`): joint torques act between linked bodies, and only the constrained model links them",
+                    config.model.name()
+                ),
+            ));
+        }
+        check_positive("body_mass", config.body_mass)?;
+        if let Some(t) = config.torque_limit {
+            check_positive("torque_limit", t)?;
+        }
+        if let Some(s) = config.target_smoothing {
+            check_finite("target_smoothing", s)?;
+            if s < 0.0 {
+                return Err(invalid("target_smoothing", format!("must not be negative, got {s}")));
+            }
+        }
         check_positive("kf", params.kf)?;
         check_finite("kvc", params.kvc)?;
         check_finite("kp", params.kp)?;
@@ -165,6 +207,13 @@ impl RunSetup {
             check_positive(&key, m)?;
             joints[j].mass = Some(m);
         }
+        let mut max_torque = vec![config.torque_limit; names.len()];
+        for (n, &t) in &config.max_torque {
+            let key = format!("max_torque.{n}");
+            let j = lookup(key.clone(), n)?;
+            check_positive(&key, t)?;
+            max_torque[j] = Some(t);
+        }
         let mut scales = Vec::new();
         for (i, s) in config.scale.iter().enumerate() {
             let joint = lookup(format!("scale[{i}].joint"), &s.joint)?;
@@ -193,18 +242,35 @@ impl RunSetup {
         let figure_height = units.height_units.max(f64::MIN_POSITIVE) * scale;
         let body_radius = BODY_RADIUS_FRACTION * figure_height;
         let ground = if config.ground {
-            let floor_units = match config.floor {
+            let floor = match config.floor {
                 Some(f) => {
                     check_finite("floor", f)?;
-                    f
+                    FloorPlane::level(up, f, FloorFit::Lowest)
                 }
-                None => lowest_in(capture, up, frames.clone()),
+                None => match config.floor_fit() {
+                    FloorFit::Lowest => FloorPlane::level(up, lowest_in(capture, up, frames.clone()), FloorFit::Lowest),
+                    FloorFit::Stance => fit_stance(capture, up, frames.clone(), metres_per_unit)
+                        .unwrap_or_else(|| FloorPlane::level(up, lowest_in(capture, up, frames.clone()), FloorFit::Lowest)),
+                },
             };
-            let height = (floor_units - origin.dot(u)) * scale - body_radius;
-            Some(GroundSetup { height: height as f32, friction: config.friction as f32, floor_units })
+            let height = (floor.offset - floor.normal.dot(origin)) * scale - body_radius;
+            Some(GroundSetup {
+                height: height as f32,
+                normal: floor.normal.as_vec3(),
+                friction: config.friction as f32,
+                floor_units: floor.height_under(root0, up),
+                floor,
+                given: config.floor.is_some(),
+            })
         } else {
             None
         };
+        let torque = (config.controller == ControllerKind::Torque).then(|| TorqueSetup {
+            residual: config.residual,
+            body_mass: config.body_mass,
+            max_torque: max_torque.clone(),
+            smoothing: config.target_smoothing(),
+        });
         Ok(RunSetup {
             model: config.model,
             params,
@@ -219,6 +285,7 @@ impl RunSetup {
             metres_per_unit,
             body_radius,
             figure_height,
+            torque,
         })
     }
 

@@ -6,12 +6,36 @@ use crate::controller::{step_angular_velocity, BodyState, BodyTarget, Controller
 use crate::metrics::{ErrorTracker, Metrics};
 use crate::scaled_motion::ScaledMotion;
 use crate::prepared::PreparedCapture;
-use crate::setup::{ConfigError, RunSetup};
+use crate::setup::{ConfigError, RunSetup, Substeps};
+use crate::physics_metrics::{PlausibilityTracker, WrenchTracker};
+use crate::torque::newton_euler::BodyNeed;
+use crate::torque::TorqueLaw;
 use crate::world::{InitialBody, PhysicsWorld};
 use glam::{DQuat, DVec3, Quat, Vec3};
 
+/// The root is taken to have fallen when it is this far (m) from its target; the run stops.
+pub const FALL_DISTANCE: f64 = 0.5;
+
+/// What one frame's physics was, besides the error.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct FramePhysics {
+    /// The ground's reaction force on the figure (simulation units: N in metres).
+    pub ground_force: DVec3,
+    /// The external force the controller applied, summed over bodies.
+    pub external_force: DVec3,
+    /// The external torque the controller applied, about the figure's centre of mass.
+    pub external_torque: DVec3,
+    /// Per joint, the summed magnitude of the torques of the links at it (N·m).
+    pub joint_torques: Vec<f64>,
+}
+
 /// Frames whose targets accelerate beyond this (m/s², 10 g) get extra solver sweeps.
 pub const DEMANDING_ACCELERATION: f32 = 98.1;
+
+/// The fewest substeps a frame takes under the `torque` law with adaptive substeps: its links
+/// and ground contacts carry the figure's weight, which two sweeps a frame do not hold (on
+/// 02_01, 1–2 substeps let a stance foot's links part by 7 cm; 4 keep them within 3 mm).
+pub const TORQUE_MIN_SUBSTEPS: usize = 4;
 
 /// Frames needing more than this many substeps get extra solver sweeps too.
 pub const DEMANDING_SUBSTEPS: usize = 5;
@@ -71,6 +95,8 @@ pub struct StepReport {
     pub frame: usize,
     /// Mean squared error over joints at this frame (BVH units²).
     pub mean_sq_err: f64,
+    /// True once the root has been more than [`FALL_DISTANCE`] from its target.
+    pub fell: bool,
 }
 
 /// A controlled physical copy of a capture, advanced one frame at a time.
@@ -118,6 +144,20 @@ pub struct Simulation {
     scaled: Option<(ScaledMotion, Vec<Option<usize>>)>,
     /// Simulation units per metre.
     units_per_metre: f32,
+    /// The `torque` law, when it runs.
+    torque: Option<TorqueLaw>,
+    /// External wrench, ground and joint torque statistics.
+    wrench: WrenchTracker,
+    /// Penetration, floating and skating (with a ground).
+    plausibility: Option<PlausibilityTracker>,
+    /// The last frame's physics.
+    physics: FramePhysics,
+    /// File frame where the root fell, if it did.
+    fell: Option<usize>,
+    /// Total mass of the bodies (simulation units).
+    total_mass: f64,
+    /// Under `torque`, each link's torque in the last step.
+    last_link_torques: Vec<DVec3>,
 }
 
 impl Simulation {
@@ -183,7 +223,21 @@ impl Simulation {
             })
             .collect();
         let world = PhysicsWorld::new(&plan, &setup, &initial, dt as f32, controller.turns_bodies());
+        let total_mass: f64 = (0..world.body_count()).map(|i| f64::from(world.mass(i))).sum();
+        let torque = setup.torque.as_ref().map(|_| TorqueLaw::new(&plan, &setup, total_mass));
+        let wrench = WrenchTracker::new(total_mass * setup.gravity, setup.figure_height, rig.joint_count(), torque.is_some());
+        let plausibility = setup.ground.map(|g| {
+            let feet = PlausibilityTracker::foot_joints(setup.frames.clone().map(|k| rig.positions(k)), &g.floor, setup.metres_per_unit);
+            PlausibilityTracker::new(g.floor, feet, setup.metres_per_unit)
+        });
         Ok(Simulation {
+            torque,
+            wrench,
+            plausibility,
+            physics: FramePhysics { joint_torques: vec![0.0; rig.joint_count()], ..FramePhysics::default() },
+            fell: None,
+            total_mass,
+            last_link_torques: Vec::new(),
             world,
             controller,
             names: rig.names.clone(),
@@ -259,7 +313,11 @@ impl Simulation {
             .filter(|(b, _)| matches!(b.shape, BodyShape::Capsule { .. }))
             .map(|(_, (c, n))| (n.rotation * c.rotation.inverse()).normalize().angle_between(Quat::IDENTITY))
             .fold(0.0f32, f32::max);
-        let substeps = self.setup.substeps.for_rotation(turn);
+        let mut substeps = self.setup.substeps.for_rotation(turn);
+        if self.torque.is_some() && self.setup.substeps == Substeps::Adaptive {
+            // The links carry the whole weight under `torque`: fewer sweeps let them part.
+            substeps = substeps.max(TORQUE_MIN_SUBSTEPS);
+        }
         // A target accelerating beyond 10 g is a violent frame (a kick's snap, or a capture's
         // glitch): the links get extra solver sweeps to hold through it.
         let h2 = (self.dt * self.dt) as f32;
@@ -272,25 +330,124 @@ impl Simulation {
         let demanding = substeps > DEMANDING_SUBSTEPS || jerk > DEMANDING_ACCELERATION * self.units_per_metre;
         let k = substeps as u32;
         self.substeps_used += substeps as u64;
-        for (i, body) in self.plan.bodies.iter().enumerate() {
-            if !body.controlled {
-                self.world.set_control(i, Vec3::ZERO, Vec3::ZERO);
-                continue;
-            }
-            let state = self.world.state(i);
-            let t = StepTargets { prev: &self.prev[i], current: &self.current[i], next: &self.next[i] };
-            let force = self.controller.force(self.world.mass(i), &state, t, k);
-            let torque = match body.shape {
-                BodyShape::Capsule { .. } => self.world.inertia_times(i, self.controller.angular_acceleration(&state, t, k)),
-                BodyShape::Sphere { .. } => Vec3::ZERO,
-            };
-            self.world.set_control(i, force, torque);
+        let controls = if self.torque.is_some() { self.torque_controls(k) } else { self.tracking_controls(k) };
+        let (momentum_before, com) = self.momentum_and_com();
+        let (mut ext_force, mut ext_torque) = (DVec3::ZERO, DVec3::ZERO);
+        for (i, (force, torque)) in controls.iter().enumerate() {
+            self.world.set_control(i, *force, *torque);
+            let x = self.world.state(i).com.as_dvec3();
+            ext_force += force.as_dvec3();
+            ext_torque += torque.as_dvec3() + (x - com).cross(force.as_dvec3());
         }
         self.world.step(substeps, demanding);
+        let (momentum_after, _) = self.momentum_and_com();
+        let gravity = -self.setup.space.up_vector().as_dvec3() * self.setup.gravity;
+        let ground = (momentum_after - momentum_before) / self.dt - gravity * self.total_mass - ext_force;
+        let normal = self.setup.ground.map_or(self.setup.space.up_vector(), |g| g.normal).as_dvec3();
+        self.wrench.push_frame(ext_force, ext_torque, ground, normal);
+        self.physics.ground_force = ground;
+        self.physics.external_force = ext_force;
+        self.physics.external_torque = ext_torque;
         self.frame = frame;
         std::mem::swap(&mut self.prev, &mut self.current);
         std::mem::swap(&mut self.current, &mut self.next);
         self.measure(truth)
+    }
+
+    /// The `pd` and `paper` laws: a force and torque on each body towards its own target.
+    fn tracking_controls(&self, k: u32) -> Vec<(Vec3, Vec3)> {
+        self.plan
+            .bodies
+            .iter()
+            .enumerate()
+            .map(|(i, body)| {
+                if !body.controlled {
+                    return (Vec3::ZERO, Vec3::ZERO);
+                }
+                let state = self.world.state(i);
+                let t = StepTargets { prev: &self.prev[i], current: &self.current[i], next: &self.next[i] };
+                let force = self.controller.force(self.world.mass(i), &state, t, k);
+                let torque = match body.shape {
+                    BodyShape::Capsule { .. } => self.world.inertia_times(i, self.controller.angular_acceleration(&state, t, k)),
+                    BodyShape::Sphere { .. } => Vec3::ZERO,
+                };
+                (force, torque)
+            })
+            .collect()
+    }
+
+    /// The `torque` law: what each body needs (the `pd` accelerations), split between the
+    /// ground and the root, turned into link torques (see [`crate::torque`]).
+    fn torque_controls(&mut self, k: u32) -> Vec<(Vec3, Vec3)> {
+        let Some(law) = self.torque.as_ref() else { return Vec::new() };
+        let gravity = -self.setup.space.up_vector() * self.setup.gravity as f32;
+        let needs: Vec<BodyNeed> = self
+            .plan
+            .bodies
+            .iter()
+            .enumerate()
+            .map(|(i, body)| {
+                let state = self.world.state(i);
+                let mass = self.world.mass(i);
+                if !body.controlled {
+                    // A limp body needs what holds it against gravity; its link applies no torque.
+                    return BodyNeed { com: state.com.as_dvec3(), force: (-mass * gravity).as_dvec3(), torque: DVec3::ZERO };
+                }
+                let t = StepTargets { prev: &self.prev[i], current: &self.current[i], next: &self.next[i] };
+                let force = self.controller.force(mass, &state, t, k);
+                // A link's motor carries the orientation feedback; a root has none, so its
+                // own law turns it.
+                let alpha = if self.plan.root_body() == Some(i) || body.base.is_none() {
+                    self.controller.angular_acceleration(&state, t, k)
+                } else {
+                    self.controller.angular_feed_forward(t, k).0
+                };
+                let w = state.angular_velocity;
+                let torque = self.world.inertia_times(i, alpha) + w.cross(self.world.inertia_times(i, w));
+                BodyNeed { com: state.com.as_dvec3(), force: force.as_dvec3(), torque: torque.as_dvec3() }
+            })
+            .collect();
+        let link_points: Vec<DVec3> = (0..self.world.link_count()).map(|l| self.world.link_point(l).as_dvec3()).collect();
+        let poses: Vec<(DVec3, DQuat)> = (0..self.world.body_count())
+            .map(|i| {
+                let p = self.world.pose(i);
+                (p.translation.as_dvec3(), p.rotation.as_dquat())
+            })
+            .collect();
+        for (l, link) in self.plan.links.iter().enumerate() {
+            let (p, c) = (link.parent, link.child);
+            let relative = (self.next[p].rotation.inverse() * self.next[c].rotation).normalize();
+            let step = |i: usize| self.controller.angular_feed_forward(StepTargets { prev: &self.prev[i], current: &self.current[i], next: &self.next[i] }, k).1;
+            self.world.set_link_target(l, relative, step(c) - step(p));
+        }
+        let target_pose = |t: &[BodyTarget], i: usize| {
+            let q = t[i].rotation.as_dquat();
+            (t[i].com.as_dvec3() - q * self.plan.bodies[i].local_com().as_dvec3(), q)
+        };
+        let now: Vec<(DVec3, DQuat)> = (0..poses.len()).map(|i| target_pose(&self.current, i)).collect();
+        let ahead: Vec<(DVec3, DQuat)> = (0..poses.len()).map(|i| target_pose(&self.next, i)).collect();
+        let contacts = law.contact_points(&self.plan, &poses, &now, &ahead, self.dt);
+        let step = law.step(&needs, &link_points, &contacts);
+        self.physics.joint_torques.iter_mut().for_each(|t| *t = 0.0);
+        for ((link, torque), limited) in self.plan.links.iter().zip(&step.link_torques).zip(&step.limited) {
+            self.wrench.push_joint_torque(link.joint, torque.length(), *limited);
+            self.physics.joint_torques[link.joint] += torque.length();
+        }
+        let controls = step.controls.iter().map(|(f, t)| (f.as_vec3(), t.as_vec3())).collect();
+        self.last_link_torques = step.link_torques;
+        controls
+    }
+
+    /// The figure's linear momentum and centre of mass (simulation units).
+    fn momentum_and_com(&self) -> (DVec3, DVec3) {
+        let (mut p, mut mx) = (DVec3::ZERO, DVec3::ZERO);
+        for i in 0..self.world.body_count() {
+            let s = self.world.state(i);
+            let m = f64::from(self.world.mass(i));
+            p += s.velocity.as_dvec3() * m;
+            mx += s.com.as_dvec3() * m;
+        }
+        (p, mx / self.total_mass.max(f64::MIN_POSITIVE))
     }
 
     /// Records the error against `positions` and checks for divergence.
@@ -302,11 +459,13 @@ impl Simulation {
             let s = self.world.state(i);
             s.velocity.is_finite() && s.velocity.length() < speed_limit && s.angular_velocity.is_finite()
         });
+        let mut simulated = Vec::with_capacity(self.plan.reference.len());
         for (j, r) in self.plan.reference.iter().enumerate() {
             let p = space.to_file(self.world.pose(r.body) * r.local);
             let e2 = p.distance_squared(positions[j]);
             ok &= e2.is_finite() && e2 < limit;
             self.sq_errors[j] = e2;
+            simulated.push(p);
         }
         for k in 0..self.world.link_count() {
             let gap = f64::from(self.world.link_gap(k)) / space.scale;
@@ -318,8 +477,15 @@ impl Simulation {
             return Err(Diverged { frame: self.frame });
         }
         self.tracker.push_frame(self.frame, &self.sq_errors);
+        if let Some(p) = &mut self.plausibility {
+            p.push(&simulated, positions);
+        }
+        let root_off = self.sq_errors.first().map_or(0.0, |e| e.sqrt() * self.setup.metres_per_unit);
+        if self.fell.is_none() && root_off > FALL_DISTANCE {
+            self.fell = Some(self.frame);
+        }
         let mean = self.sq_errors.iter().sum::<f64>() / self.sq_errors.len().max(1) as f64;
-        Ok(StepReport { frame: self.frame, mean_sq_err: mean })
+        Ok(StepReport { frame: self.frame, mean_sq_err: mean, fell: self.fell.is_some() })
     }
 
     /// Physics substeps taken so far, over all frames.
@@ -394,7 +560,56 @@ impl Simulation {
 
     /// The metrics so far.
     pub fn metrics(&self, wall_seconds: f64) -> Metrics {
-        self.tracker.finish(&self.names, self.dt, !self.plan.links.is_empty(), self.diverged, wall_seconds)
+        let mut m = self.tracker.finish(&self.names, self.dt, !self.plan.links.is_empty(), self.diverged, wall_seconds);
+        m.fell_at_frame = self.fell;
+        (m.external_wrench, m.contact) = self.wrench.finish();
+        m.plausibility = self.plausibility.as_ref().map(PlausibilityTracker::finish);
+        for (j, jm) in m.joints.iter_mut().enumerate() {
+            (jm.torque_rms_nm, jm.torque_peak_nm, jm.torque_limited_frames) = self.wrench.joint(j);
+        }
+        m
+    }
+
+    /// What the last frame's physics was: ground reaction, external wrench, joint torques.
+    pub fn frame_physics(&self) -> &FramePhysics {
+        &self.physics
+    }
+
+    /// The file frame where the root fell (see [`FALL_DISTANCE`]), if it did.
+    pub fn fell_at(&self) -> Option<usize> {
+        self.fell
+    }
+
+    /// The force and torque each body received in the last step, read back from the engine
+    /// (simulation units). Under `torque` only a root has a force; every other body's torque
+    /// is the sum of its links' equal and opposite pairs (see [`Simulation::link_torques`]).
+    pub fn applied_controls(&self) -> Vec<(Vec3, Vec3)> {
+        (0..self.world.body_count()).map(|i| self.world.control(i)).collect()
+    }
+
+    /// Under `torque`, the torque each link applied to its child in the last step (its parent
+    /// got the opposite); empty for the other laws.
+    pub fn link_torques(&self) -> &[DVec3] {
+        &self.last_link_torques
+    }
+
+    /// The figure's total linear momentum and its angular momentum about the simulation
+    /// origin (simulation units).
+    pub fn total_momentum(&self) -> (DVec3, DVec3) {
+        let (mut p, mut l) = (DVec3::ZERO, DVec3::ZERO);
+        for i in 0..self.world.body_count() {
+            let s = self.world.state(i);
+            let m = f64::from(self.world.mass(i));
+            let linear = s.velocity.as_dvec3() * m;
+            p += linear;
+            l += s.com.as_dvec3().cross(linear) + self.world.current_inertia_times(i, s.angular_velocity).as_dvec3();
+        }
+        (p, l)
+    }
+
+    /// Total mass of the bodies (kg when simulating in metres).
+    pub fn total_mass(&self) -> f64 {
+        self.total_mass
     }
 }
 
@@ -443,9 +658,9 @@ impl Targeting<'_> {
     }
 }
 
-/// True when the `pd` law runs with velocity scales, which it applies to the pose.
+/// True when the `pd` (or `torque`) law runs with velocity scales, which it applies to the pose.
 fn scales_turning(setup: &RunSetup) -> bool {
-    setup.params.controller == crate::config::ControllerKind::Pd && (setup.params.kvc != 1.0 || setup.scales.iter().any(|s| s.kv != 1.0))
+    setup.params.controller.tracks_pose() && (setup.params.kvc != 1.0 || setup.scales.iter().any(|s| s.kv != 1.0))
 }
 
 /// A capsule's target orientation at the next frame, without a twist flip: when the capture

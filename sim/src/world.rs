@@ -19,6 +19,10 @@ const PGS_ITERATIONS: usize = 2;
 /// be held through).
 const PGS_ITERATIONS_DEMANDING: usize = 4;
 
+/// The `torque` law's link motors: their gains are the `pd` gains of a law this many times
+/// as fast (stiffness `Kp·G²`, damping `Kf·G`); implicit motors stay stable there.
+pub const LINK_MOTOR_GAIN: f32 = 2.0;
+
 /// A body's initial pose and velocity.
 #[derive(Debug, Clone, Copy)]
 pub struct InitialBody {
@@ -58,7 +62,7 @@ impl std::fmt::Debug for PhysicsWorld {
 
 fn mass_properties(spec: &BodySpec) -> MassProperties {
     let mut props = match spec.shape {
-        BodyShape::Sphere { radius } => MassProperties::from_ball(1.0, radius),
+        BodyShape::Sphere { .. } => MassProperties::from_ball(1.0, spec.inertia_radius),
         BodyShape::Capsule { half, radius } => MassProperties::from_capsule(1.0, -half, half, radius),
     };
     props.set_mass(spec.shape_mass as f32, true);
@@ -79,6 +83,12 @@ impl PhysicsWorld {
     /// Builds the world. `initial[i]` is body `i`'s starting state; `turns_bodies` says whether
     /// the controller commands torques (its bodies then have gyroscopic forces cancelled).
     pub fn new(plan: &BodyPlan, setup: &RunSetup, initial: &[InitialBody], dt: f32, turns_bodies: bool) -> PhysicsWorld {
+        // The `torque` law's feedback on each link's relative orientation runs in Rapier's
+        // implicit joint motors (stable at the gains a stiff joint needs).
+        let motors = setup.torque.is_some().then(|| {
+            let (kp, kf) = (setup.params.kp as f32, setup.params.kf as f32);
+            (kp * LINK_MOTOR_GAIN * LINK_MOTOR_GAIN, kf * LINK_MOTOR_GAIN)
+        });
         let up = setup.space.up_vector();
         let mut params = IntegrationParameters::default();
         params.dt = dt;
@@ -119,13 +129,18 @@ impl PhysicsWorld {
             if let Some(ground) = setup.ground.filter(|_| spec.ground_contact) {
                 let c = collider(spec).density(0.0).friction(ground.friction).collision_groups(BODY_GROUPS);
                 w.colliders.insert_with_parent(c, h, &mut w.bodies);
+                if let (Some(heel), BodyShape::Capsule { radius, .. }) = (spec.heel, spec.shape) {
+                    let ball = ColliderBuilder::ball(radius).translation(heel).density(0.0).friction(ground.friction).collision_groups(BODY_GROUPS);
+                    w.colliders.insert_with_parent(ball, h, &mut w.bodies);
+                }
             }
             w.bodies[h].recompute_mass_properties_from_colliders(&w.colliders);
             w.handles.push(h);
         }
         if let Some(ground) = setup.ground {
-            let plane = ColliderBuilder::halfspace(Unit::new_unchecked(up))
-                .translation(up * ground.height)
+            let normal = ground.normal.normalize();
+            let plane = ColliderBuilder::halfspace(Unit::new_unchecked(normal))
+                .translation(normal * ground.height)
                 .friction(ground.friction)
                 .collision_groups(GROUND_GROUPS);
             w.colliders.insert(plane);
@@ -140,11 +155,19 @@ impl PhysicsWorld {
                     .contacts_enabled(false)
                     .into()
             } else {
-                SphericalJointBuilder::new()
+                let mut joint: GenericJoint = SphericalJointBuilder::new()
                     .local_anchor1(link.parent_anchor)
                     .local_anchor2(link.child_anchor)
                     .contacts_enabled(false)
-                    .into()
+                    .into();
+                if let Some((stiffness, damping)) = motors.filter(|_| plan.bodies[link.child].controlled) {
+                    let relative = initial[link.parent].rotation.inverse() * initial[link.child].rotation;
+                    joint.set_local_frame1(Pose::from_parts(link.parent_anchor, relative));
+                    for axis in [JointAxis::AngX, JointAxis::AngY, JointAxis::AngZ] {
+                        joint.set_motor(axis, 0.0, 0.0, stiffness, damping);
+                    }
+                }
+                joint
             };
             w.links.push(w.impulse_joints.insert(p, c, joint, true));
         }
@@ -175,6 +198,15 @@ impl PhysicsWorld {
     /// Body `i`'s world inertia applied to `v`.
     pub fn inertia_times(&self, i: usize, v: Vec3) -> Vec3 {
         self.bodies[self.handles[i]].mass_properties().effective_angular_inertia() * v
+    }
+
+    /// Body `i`'s world inertia at its current orientation applied to `v` (Rapier refreshes
+    /// its world inertia only at the start of a step; this one is never a step behind).
+    pub fn current_inertia_times(&self, i: usize, v: Vec3) -> Vec3 {
+        let b = &self.bodies[self.handles[i]];
+        let local = &b.mass_properties().local_mprops;
+        let frame = *b.rotation() * local.principal_inertia_local_frame;
+        frame * (local.principal_inertia() * (frame.inverse() * v))
     }
 
     /// Sets the force and torque body `i` receives during the next step (and only then).
@@ -218,5 +250,39 @@ impl PhysicsWorld {
     /// Number of links.
     pub fn link_count(&self) -> usize {
         self.links.len()
+    }
+
+    /// Aims link `k`'s motors (if it has them) at the child's orientation `relative` in the
+    /// parent's frame, turning at `angular_velocity` (world) relative to the parent.
+    pub fn set_link_target(&mut self, k: usize, relative: Quat, angular_velocity: Vec3) {
+        let parent_rotation = {
+            let Some(j) = self.impulse_joints.get(self.links[k]) else { return };
+            if j.data.motor_axes.is_empty() {
+                return;
+            }
+            *self.bodies[j.body1()].rotation()
+        };
+        let Some(j) = self.impulse_joints.get_mut(self.links[k], false) else { return };
+        let anchor = j.data.local_frame1.translation;
+        j.data.set_local_frame1(Pose::from_parts(anchor, relative));
+        let basis = parent_rotation * relative;
+        for (i, axis) in [JointAxis::AngX, JointAxis::AngY, JointAxis::AngZ].into_iter().enumerate() {
+            let m = j.data.motors[axis as usize];
+            let mut e = Vec3::ZERO;
+            e[i] = 1.0;
+            j.data.set_motor(axis, 0.0, (basis * e).dot(angular_velocity), m.stiffness, m.damping);
+        }
+    }
+
+    /// The world position of link `k`'s anchor on its child body (simulation units).
+    pub fn link_point(&self, k: usize) -> Vec3 {
+        let Some(j) = self.impulse_joints.get(self.links[k]) else { return Vec3::ZERO };
+        self.bodies[j.body2()].position() * j.data.local_anchor2()
+    }
+
+    /// The force and torque body `i` was set to receive (see [`PhysicsWorld::set_control`]).
+    pub fn control(&self, i: usize) -> (Vec3, Vec3) {
+        let b = &self.bodies[self.handles[i]];
+        (b.user_force(), b.user_torque())
     }
 }

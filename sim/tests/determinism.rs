@@ -18,7 +18,7 @@ fn bits(m: &Metrics) -> Vec<u64> {
 #[test]
 fn repeated_runs_are_bit_identical_on_one_thread_or_many() {
     let capture = capture();
-    for (model, controller) in [(BodyModel::Constrained, ControllerKind::Pd), (BodyModel::Skeleton, ControllerKind::Paper)] {
+    for (model, controller) in [(BodyModel::Constrained, ControllerKind::Pd), (BodyModel::Skeleton, ControllerKind::Paper), (BodyModel::Constrained, ControllerKind::Torque)] {
         let config = SimConfig { model, controller, ..SimConfig::default() };
         let first = bits(&run(&capture, &config, Record::default()).unwrap().metrics);
         assert_eq!(first, bits(&run(&capture, &config, Record::default()).unwrap().metrics));

@@ -1,10 +1,15 @@
 //! Exported BVH reproduces the simulated motion: parse it back, run forward kinematics, and
-//! the joint positions match the simulated ones for every body model; the hierarchy, channel
-//! order and frame time are the original's, and frame numbers line up.
+//! the joint positions match the simulated ones for every body model; the hierarchy, rotation
+//! channel order and frame time are the original's, and frame numbers line up. And no reader
+//! can misread it: Blender takes position channels in place of the OFFSET, three.js adds them,
+//! and an export reads the same both ways, also from rigs whose own files do not (a Blender-style
+//! rig with delta root channels, a MotionBuilder rig with an absolute root over a non-zero OFFSET).
 
-use mocapsim_bvh::{Bvh, Capture, CaptureOptions, Kinematics, PositionChannels};
+use glam::DVec3;
+use mocapsim_bvh::{Bvh, Capture, CaptureOptions, Kinematics, PositionChannels, TPosePolicy};
 use mocapsim_sim::export::simulated_bvh;
 use mocapsim_sim::{run, BodyModel, PreparedCapture, Record, SimConfig};
+use std::path::PathBuf;
 
 #[test]
 fn exported_motion_reproduces_the_simulated_positions() {
@@ -45,6 +50,104 @@ fn exported_motion_reproduces_the_simulated_positions() {
         assert!(mm < 0.5 + 2.0 * defect_mm, "{model:?}: exported FK is {mm} mm from the simulation (its own joint defects reach {defect_mm} mm)");
         if model != BodyModel::Skeleton {
             assert!(mm < 1.0, "{model:?}: {mm} mm");
+        }
+    }
+}
+
+/// A file of the shared collection, or `None` (after saying so) when it is not beside the
+/// checkout; `MOCAPSIM_REQUIRE_SHARED=1` makes its absence a failure.
+fn shared(rel: &str) -> Option<PathBuf> {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/bvh").join(rel);
+    if p.exists() {
+        return Some(p);
+    }
+    assert!(std::env::var_os("MOCAPSIM_REQUIRE_SHARED").is_none(), "{} is missing", p.display());
+    eprintln!("skipping: {} not found", p.display());
+    None
+}
+
+/// World positions of every entry (End Sites included) at every frame of `bvh`, read with
+/// position channels under `rule`.
+fn read_as(bvh: &Bvh, rule: PositionChannels) -> Vec<Vec<DVec3>> {
+    let entries: Vec<usize> = (0..bvh.skeleton.len()).collect();
+    Kinematics::new(bvh, rule).positions_of(&entries)
+}
+
+/// The largest distance between two readings, frame by frame.
+fn largest_gap(a: &[Vec<DVec3>], b: &[Vec<DVec3>]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter().zip(b).flat_map(|(x, y)| x.iter().zip(y).map(|(p, q)| p.distance(*q))).fold(0.0, f64::max)
+}
+
+/// Simulates `frames` of the capture at `path` with `model`, exports, parses the text back, and
+/// checks that the `replace` and `add` readings agree within 1e-6 units and that the export
+/// reproduces the simulation; returns how far apart the two readings of the original file are.
+fn export_reads_the_same_both_ways(path: &std::path::Path, model: BodyModel, frames: Option<[usize; 2]>) -> f64 {
+    let name = path.display();
+    let capture = Capture::load(path, CaptureOptions::default()).unwrap();
+    let prepared = PreparedCapture::new(&capture);
+    let config = SimConfig { model, frames, ..SimConfig::default() };
+    let out = run(&prepared, &config, Record { poses: true, ..Record::default() }).unwrap();
+    assert!(!out.metrics.diverged, "{name} {model:?}");
+    let exported = Bvh::parse(simulated_bvh(&capture, &prepared, &out).unwrap().to_bvh_string().as_bytes(), "exported").unwrap();
+    // The hierarchy is the original's, and so are the rotation channels, in their order.
+    let (old, new) = (&capture.bvh.skeleton, &exported.skeleton);
+    assert_eq!(old.len(), new.len(), "{name}");
+    for (a, b) in old.joints().iter().zip(new.joints()) {
+        assert_eq!((&a.name, a.kind, a.parent), (&b.name, b.kind, b.parent), "{name}");
+        let rotations = |j: &mocapsim_bvh::Joint| j.channels.iter().copied().filter(|c| c.is_rotation()).collect::<Vec<_>>();
+        assert_eq!(rotations(a), rotations(b), "{name}: {}", a.name);
+        if a.is_end_site() {
+            assert_eq!(a.offset, b.offset, "{name}: {}", old.display_name(0));
+        }
+        // A joint with position channels has no OFFSET on their axes.
+        for c in b.channels.iter().filter(|c| c.is_position()) {
+            assert_eq!(b.offset[c.axis().index()], 0.0, "{name}: {} has an OFFSET under its position channels", b.name);
+        }
+    }
+    for root in new.roots() {
+        assert_eq!(new.joint(root).offset, DVec3::ZERO, "{name}: root OFFSET");
+    }
+    assert_eq!(exported.motion.frame_time(), capture.bvh.motion.frame_time(), "{name}");
+    let replaced = read_as(&exported, PositionChannels::Replace);
+    let added = read_as(&exported, PositionChannels::Add);
+    let gap = largest_gap(&replaced, &added);
+    assert!(gap <= 1e-6, "{name} {model:?}: the export reads {gap} units apart under replace and add");
+    // And what both read is the simulation (frame k of the run is exported frame k, after the
+    // T-pose frame when one is kept).
+    let again = Capture::from_bvh(exported.clone(), CaptureOptions { tpose: TPosePolicy::Keep, ..CaptureOptions::default() });
+    let shift = usize::from(capture.tpose_dropped() && out.frames.first() == Some(&capture.first_frame));
+    assert_eq!(exported.motion.frame_count(), out.frames.len() + shift, "{name}");
+    let joints: Vec<usize> = new.joint_indices().collect();
+    let mut worst: f64 = 0.0;
+    for (k, simulated) in out.positions.iter().enumerate() {
+        let pose = again.kinematics().pose(k + shift);
+        for (j, &e) in joints.iter().enumerate() {
+            worst = worst.max(pose.positions[e].distance(simulated[j]));
+        }
+    }
+    // Within a millimetre, but for rigs whose joints have several children at non-zero
+    // offsets: the simulation turns those children's bones apart, one rotation cannot follow
+    // them all (mass_walk's `*_RIGMESH` helper joints leave 1.8 mm on Spine_RIGMESH).
+    let mm = worst * out.info.metres_per_unit * 1000.0;
+    assert!(mm < 2.0, "{name} {model:?}: the export is {mm} mm from the simulation");
+    largest_gap(&read_as(&capture.bvh, PositionChannels::Replace), &read_as(&capture.bvh, PositionChannels::Add))
+}
+
+#[test]
+fn exports_read_the_same_under_replace_and_add() {
+    let cmu = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../fixtures/bvh/141_02.bvh");
+    for model in [BodyModel::Independent, BodyModel::Constrained] {
+        // A CMU root has a zero OFFSET: its own file already reads the same both ways.
+        assert!(export_reads_the_same_both_ways(&cmu, model, None) <= 1e-9);
+        // A Blender-style rig: the root's channels are deltas over a 0.718 m OFFSET, its
+        // 6-channel children repeat their OFFSETs; the file itself reads 0.7 m apart.
+        if let Some(rigify) = shared("other/bvhtools_test3.bvh") {
+            assert!(export_reads_the_same_both_ways(&rigify, model, Some([1000, 1119])) > 0.5);
+        }
+        // MotionBuilder: an absolute root over a non-zero OFFSET.
+        if let Some(motionbuilder) = shared("other/mass_walk.bvh") {
+            assert!(export_reads_the_same_both_ways(&motionbuilder, model, None) > 10.0);
         }
     }
 }

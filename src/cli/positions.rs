@@ -14,9 +14,13 @@ use std::path::PathBuf;
 pub struct PositionsArgs {
     #[command(flatten)]
     pub capture: CaptureArgs,
-    /// Write to this file instead of standard output (replaced atomically).
+    /// Write to this file instead of standard output (written atomically; an existing file
+    /// only with `--force`).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Replace an existing `--out` file.
+    #[arg(long)]
+    pub force: bool,
     /// JSON instead of CSV.
     #[arg(long)]
     pub json: bool,
@@ -75,7 +79,7 @@ fn write(args: &PositionsArgs, capture: &Capture, w: &mut dyn Write) -> std::io:
 pub fn run(args: PositionsArgs) -> Result<(), CliError> {
     let capture = args.capture.load()?;
     match &args.out {
-        Some(path) => write_file(path, Overwrite::Allow, &[&args.capture.file], |w| write(&args, &capture, w))?,
+        Some(path) => write_file(path, Overwrite::if_forced(args.force), &[&args.capture.file], |w| write(&args, &capture, w))?,
         None => {
             let stdout = std::io::stdout();
             let mut lock = std::io::BufWriter::new(stdout.lock());

@@ -3,7 +3,7 @@
 
 use super::CliError;
 use mocapsim::bvh::UpAxis;
-use mocapsim::sim::{BodyModel, ControllerKind, Scenario, SimConfig, TunedParams};
+use mocapsim::sim::{BodyModel, ControllerKind, FloorFit, Scenario, SimConfig, TunedParams};
 use std::path::{Path, PathBuf};
 
 /// Body models on the command line.
@@ -34,6 +34,26 @@ pub enum ControllerArg {
     Paper,
     /// Gravity-compensated PD tracking with feed-forward (the default).
     Pd,
+    /// Joint torques only, pushed by the ground, with an optional root residual (constrained model).
+    Torque,
+}
+
+/// `on` or `off`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Switch {
+    /// On.
+    On,
+    /// Off.
+    Off,
+}
+
+/// Floor fits on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FloorFitArg {
+    /// A level floor at the capture's lowest joint.
+    Lowest,
+    /// A plane, tilted if need be, through where the feet stand still.
+    Stance,
 }
 
 impl From<ControllerArg> for ControllerKind {
@@ -41,6 +61,7 @@ impl From<ControllerArg> for ControllerKind {
         match c {
             ControllerArg::Paper => ControllerKind::Paper,
             ControllerArg::Pd => ControllerKind::Pd,
+            ControllerArg::Torque => ControllerKind::Torque,
         }
     }
 }
@@ -103,6 +124,21 @@ pub struct SimArgs {
     /// Physics substeps per frame [default: adaptive].
     #[arg(long)]
     pub substeps: Option<usize>,
+    /// How the floor is found when --floor is not given [default: stance for torque, else lowest].
+    #[arg(long, value_enum)]
+    pub floor_fit: Option<FloorFitArg>,
+    /// torque: a residual wrench on the root keeps balance (off: torques, gravity and contact only) [default: on].
+    #[arg(long, value_enum)]
+    pub residual: Option<Switch>,
+    /// torque: the figure's mass in kg, split by de Leva's segment fractions [default: 70].
+    #[arg(long, value_name = "KG")]
+    pub body_mass: Option<f64>,
+    /// torque: the largest torque any joint may apply, N·m [default: no limit].
+    #[arg(long, value_name = "N·m")]
+    pub max_torque: Option<f64>,
+    /// torque: standard deviation of the targets' Gaussian smoothing, seconds; 0 turns it off [default: 1/60].
+    #[arg(long, value_name = "SECONDS")]
+    pub target_smoothing: Option<f64>,
 }
 
 impl SimArgs {
@@ -124,7 +160,22 @@ impl SimArgs {
         macro_rules! set {
             ($($field:ident),*) => { $( if let Some(v) = self.$field { config.$field = Some(v.into()); } )* };
         }
-        set!(kf, kvc, order, kp, unit_scale, up, floor, frames, substeps);
+        set!(kf, kvc, order, kp, unit_scale, up, floor, frames, substeps, target_smoothing);
+        if let Some(t) = self.max_torque {
+            config.torque_limit = Some(t);
+        }
+        if let Some(f) = self.floor_fit {
+            config.floor_fit = Some(match f {
+                FloorFitArg::Lowest => FloorFit::Lowest,
+                FloorFitArg::Stance => FloorFit::Stance,
+            });
+        }
+        if let Some(r) = self.residual {
+            config.residual = r == Switch::On;
+        }
+        if let Some(m) = self.body_mass {
+            config.body_mass = m;
+        }
         if let Some(m) = self.model {
             config.model = m.into();
         }

@@ -23,7 +23,7 @@ pub struct SimulateArgs {
     /// Write the metrics as JSON (keys documented in the README).
     #[arg(long, value_name = "out.json")]
     pub metrics: Option<PathBuf>,
-    /// Write the per-frame, per-joint error as CSV `frame,time,joint,sq_err,err_mm`.
+    /// Write the per-frame, per-joint error as CSV `frame,time,joint,sq_err,err_mm,torque_nm,grf_n,external_force_n`.
     #[arg(long, value_name = "errors.csv")]
     pub trace: Option<PathBuf>,
     /// Plot squared error against frame (the paper's Fig. 2) as PNG.
@@ -32,8 +32,9 @@ pub struct SimulateArgs {
     /// Joints drawn in the plot besides the mean over joints [default: the root and the worst joint].
     #[arg(long = "plot-joint", value_name = "JOINT")]
     pub plot_joints: Vec<String>,
-    /// Write the simulated motion as BVH (the original hierarchy, offsets, channel order and
-    /// frame time; frames numbered like the original).
+    /// Write the simulated motion: BVH (the original hierarchy, offsets, channel order and
+    /// frame time; frames numbered like the original), or glTF 2.0 for a `.glb` or `.gltf`
+    /// name (a node per joint, one animation, a capsule per bone; metres, +Y up).
     #[arg(long, value_name = "result.bvh")]
     pub out: Option<PathBuf>,
     /// Write the simulated joint positions per frame, in the layout of `mocapsim positions`.
@@ -70,7 +71,7 @@ pub fn simulate_capture(capture: &CaptureArgs, config: &SimConfig, record: Recor
 fn print_table(out: &RunOutput, file: &Path) {
     let i = &out.info;
     let m = &out.metrics;
-    println!("{}: {} model, {} controller (kf {}, kvc {}, n {}{})", file.display(), i.model, i.controller, exact(i.kf), exact(i.kvc), i.order, if i.controller == "pd" { format!(", kp {}", exact(i.kp)) } else { String::new() });
+    println!("{}: {} model, {} controller (kf {}, kvc {}, n {}{})", file.display(), i.model, i.controller, exact(i.kf), exact(i.kvc), i.order, if i.controller != "paper" { format!(", kp {}", exact(i.kp)) } else { String::new() });
     println!(
         "  {} bodies, {} links ({} fixed); joints without a body of their own: {}",
         i.bodies,
@@ -78,17 +79,43 @@ fn print_table(out: &RunOutput, file: &Path) {
         i.fixed_links,
         if i.merged_joints.is_empty() { "none".to_string() } else { i.merged_joints.join(", ") }
     );
-    let ground = match (i.floor, i.ground_plane) {
-        (Some(f), Some(g)) => format!("floor at {} = {:.4} units (lowest joint), ground plane {:.4} units", i.up, f, g),
+    let ground = match (i.floor, i.ground_plane, i.floor_fit) {
+        (Some(f), Some(g), Some(fit)) => {
+            let how = match fit {
+                "stance" => "fitted through the feet's stance points",
+                "given" => "as given",
+                _ => "lowest joint",
+            };
+            format!("floor at {} = {:.4} units under the start ({how}, tilt {:.2}°), ground plane {:.4} units", i.up, f, i.floor_tilt_deg.unwrap_or(0.0), g)
+        }
         _ => "no ground".to_string(),
     };
     let gravity_unit = if i.unit_scale == 1.0 { "units/s²" } else { "m/s²" };
     println!("  {} m per unit, up {}, gravity {} {gravity_unit}, {ground}", exact(i.unit_scale), i.up, exact(i.gravity));
     println!("  frames {}..={} ({} measured), substeps {} (mean {:.2})", i.frame_range[0], i.frame_range[1], m.frames, i.substeps, i.mean_substeps);
+    if let Some(residual) = i.residual {
+        println!(
+            "  torque: body mass {:.1} kg, residual {}, target smoothing {} s",
+            i.body_mass,
+            if residual { "on" } else { "off" },
+            exact(i.target_smoothing.unwrap_or(0.0))
+        );
+    }
     println!();
-    println!("{:<22} {:>14} {:>14} {:>10}", "joint", "mean e² (u²)", "var (u⁴)", "mean mm");
+    let torques = m.joints.iter().any(|j| j.torque_rms_nm.is_some());
+    if torques {
+        println!("{:<22} {:>14} {:>14} {:>10} {:>10} {:>10}", "joint", "mean e² (u²)", "var (u⁴)", "mean mm", "rms N·m", "peak N·m");
+    } else {
+        println!("{:<22} {:>14} {:>14} {:>10}", "joint", "mean e² (u²)", "var (u⁴)", "mean mm");
+    }
     for j in &m.joints {
-        println!("{:<22} {:>14.6} {:>14.6} {:>10.2}", j.name, j.mean_sq_err, j.var, j.mpjpe_mm);
+        match (torques, j.torque_rms_nm, j.torque_peak_nm) {
+            (true, Some(rms), Some(peak)) => {
+                println!("{:<22} {:>14.6} {:>14.6} {:>10.2} {:>10.2} {:>10.2}", j.name, j.mean_sq_err, j.var, j.mpjpe_mm, rms, peak)
+            }
+            (true, _, _) => println!("{:<22} {:>14.6} {:>14.6} {:>10.2} {:>10} {:>10}", j.name, j.mean_sq_err, j.var, j.mpjpe_mm, "-", "-"),
+            _ => println!("{:<22} {:>14.6} {:>14.6} {:>10.2}", j.name, j.mean_sq_err, j.var, j.mpjpe_mm),
+        }
     }
     println!();
     println!("mean squared error ē²ρ  {:.6} BVH units²   (σ²ρ {:.6})", m.mean_sq_err, m.var);
@@ -103,6 +130,29 @@ fn print_table(out: &RunOutput, file: &Path) {
     if let Some(g) = m.max_joint_gap_mm {
         println!("max joint gap           {g:.3} mm");
     }
+    let w = &m.external_wrench;
+    println!(
+        "external wrench         force {:.1} % of weight (max {:.1}), torque {:.2} % of weight × height (max {:.2})",
+        w.force_mean_pct_weight, w.force_max_pct_weight, w.torque_mean_pct, w.torque_max_pct
+    );
+    println!("ground carried          {:.1} % of weight on average (max {:.1} %)", m.contact.mean_pct_weight, m.contact.max_pct_weight);
+    if let Some(p) = &m.plausibility {
+        println!(
+            "plausibility (sim)      penetration {:.2} mm, float {:.2} mm, skate {:.2} mm",
+            p.sim.penetration_mm, p.sim.float_mm, p.sim.skate_mm
+        );
+        println!(
+            "plausibility (capture)  penetration {:.2} mm, float {:.2} mm, skate {:.2} mm",
+            p.capture.penetration_mm, p.capture.float_mm, p.capture.skate_mm
+        );
+    }
+    let limited: Vec<String> = m.joints.iter().filter(|j| j.torque_limited_frames > 0).map(|j| format!("{} ({} frames)", j.name, j.torque_limited_frames)).collect();
+    if !limited.is_empty() {
+        println!("torque limit hit        {}", limited.join(", "));
+    }
+    if let Some(f) = m.fell_at_frame {
+        println!("FELL at frame {f}: the root was more than 0.5 m from its target; the run stopped there");
+    }
     match m.diverged_at_frame {
         Some(f) => println!("DIVERGED at frame {f}: the bodies flew apart; metrics cover the frames before it"),
         None => println!("diverged                no"),
@@ -114,12 +164,16 @@ fn write_trace(path: &Path, out: &RunOutput, prepared: &PreparedCapture, overwri
     let mm = out.info.metres_per_unit * 1000.0;
     let names: Vec<_> = prepared.names.iter().map(|n| csv_field(n).into_owned()).collect();
     write_file(path, overwrite, inputs, |w| {
-        writeln!(w, "frame,time,joint,sq_err,err_mm")?;
+        writeln!(w, "frame,time,joint,sq_err,err_mm,torque_nm,grf_n,external_force_n")?;
         for (k, row) in out.trace.iter().enumerate() {
             let frame = out.frames[k + 1];
             let t = exact(frame as f64 * prepared.frame_time);
-            for (name, &e2) in names.iter().zip(row) {
-                writeln!(w, "{frame},{t},{name},{},{}", exact(f64::from(e2)), exact(f64::from(e2).sqrt() * mm))?;
+            let physics = out.physics.get(k);
+            let grf = physics.map_or(0.0, |p| p.ground_force.length());
+            let ext = physics.map_or(0.0, |p| p.external_force.length());
+            for (j, (name, &e2)) in names.iter().zip(row).enumerate() {
+                let torque = physics.and_then(|p| p.joint_torques.get(j)).copied().unwrap_or(0.0);
+                writeln!(w, "{frame},{t},{name},{},{},{},{},{}", exact(f64::from(e2)), exact(f64::from(e2).sqrt() * mm), exact(torque), exact(grf), exact(ext))?;
             }
         }
         Ok(())
@@ -158,6 +212,46 @@ fn error_plot(out: &RunOutput, prepared: &PreparedCapture, joints: &[String], fi
     })
 }
 
+/// What `--out` writes, by its extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum OutFormat {
+    /// BVH (any extension but the glTF ones).
+    Bvh,
+    /// Binary glTF (`.glb`).
+    Glb,
+    /// glTF JSON with the buffer embedded (`.gltf`).
+    Gltf,
+}
+
+impl OutFormat {
+    fn of(path: &Path) -> OutFormat {
+        match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+            Some("glb") => OutFormat::Glb,
+            Some("gltf") => OutFormat::Gltf,
+            _ => OutFormat::Bvh,
+        }
+    }
+}
+
+/// The simulated motion as glTF: metres, +Y up, the simulated frames only (a T-pose frame the
+/// BVH export keeps for its numbering is left out).
+fn gltf_export(bvh: &mocapsim::bvh::Bvh, prepared: &PreparedCapture, out: &RunOutput, config: &SimConfig, format: OutFormat) -> Result<Vec<u8>, mocapsim::gltf::GltfError> {
+    let kin = mocapsim::bvh::Kinematics::new(bvh, config.position_channels);
+    let total = bvh.motion.frame_count();
+    let first = total.saturating_sub(out.frames.len());
+    let opts = mocapsim::gltf::GltfOptions {
+        metres_per_unit: out.info.metres_per_unit,
+        up: config.up.unwrap_or(prepared.up_guess),
+        body_radius_m: (mocapsim::sim::setup::BODY_RADIUS_FRACTION * prepared.figure_height() * out.info.metres_per_unit) as f32,
+        frames: Some(first..total),
+    };
+    let doc = mocapsim::gltf::gltf_from_bvh(&kin, &opts)?;
+    Ok(match format {
+        OutFormat::Gltf => doc.to_gltf_json().into_bytes(),
+        _ => doc.to_glb(),
+    })
+}
+
 /// Runs `mocapsim simulate`.
 pub fn run_simulate(args: SimulateArgs) -> Result<(), CliError> {
     let started = Instant::now();
@@ -187,7 +281,13 @@ pub fn run_simulate(args: SimulateArgs) -> Result<(), CliError> {
     }
     if let Some(path) = &args.out {
         let bvh = simulated_bvh(&capture, &prepared, &out).map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
-        write_file(path, overwrite, &inputs, |w| mocapsim::bvh::write_bvh(&bvh, w))?;
+        match OutFormat::of(path) {
+            OutFormat::Bvh => write_file(path, overwrite, &inputs, |w| mocapsim::bvh::write_bvh(&bvh, w))?,
+            format => {
+                let bytes = gltf_export(&bvh, &prepared, &out, &config, format).map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
+                write_bytes(path, overwrite, &inputs, &bytes)?;
+            }
+        }
     }
     let doc = MetricsDoc::new(&out, file.display().to_string());
     if let Some(path) = &args.metrics {

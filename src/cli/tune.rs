@@ -8,7 +8,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use mocapsim::bvh::{Capture, CaptureOptions, FrameCount};
 use mocapsim::output::{write_bytes, write_file, Overwrite};
 use mocapsim::plot::{LinePlot, Series};
-use mocapsim::sim::{ControllerKind, PreparedCapture};
+use mocapsim::sim::PreparedCapture;
 use mocapsim::tune::{tune, Control, Evaluation, Failure, Method, TuneConfig, TuneOutcome};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -285,7 +285,7 @@ pub fn run_tune(args: TuneArgs) -> Result<(), CliError> {
         return Err(CliError::Failed(format!("every one of the {failed} candidates diverged or was invalid; try a smaller --step or another seed pair (--kf, --kvc)")));
     };
     let wall = started.elapsed().as_secs_f64();
-    let kp = (base.controller == ControllerKind::Pd).then(|| best.candidate.kf * best.candidate.kf / 4.0).filter(|_| base.kp.is_none()).or(base.kp);
+    let kp = (base.controller.tracks_pose()).then(|| best.candidate.kf * best.candidate.kf / 4.0).filter(|_| base.kp.is_none()).or(base.kp);
     let doc = TunedDoc {
         kf: best.candidate.kf,
         kvc: best.candidate.kvc,

@@ -11,7 +11,7 @@ use mocapsim_sim::{BodyModel, ControllerKind, KvScale, ORDERS, SimConfig};
 pub const MODELS: [BodyModel; 3] = [BodyModel::Independent, BodyModel::Skeleton, BodyModel::Constrained];
 
 /// Controllers, in the order the panel lists them.
-pub const CONTROLLERS: [ControllerKind; 2] = [ControllerKind::Pd, ControllerKind::Paper];
+pub const CONTROLLERS: [ControllerKind; 3] = [ControllerKind::Pd, ControllerKind::Paper, ControllerKind::Torque];
 
 /// Mass of a body the configuration does not name (see [`SimConfig::masses`]), kg.
 pub const DEFAULT_MASS: f64 = 1.0;

@@ -1,0 +1,178 @@
+//! The `torque` controller: a figure moved by joint torques alone (and, when allowed, a
+//! residual wrench on its root), pushed by the ground.
+//!
+//! Each frame:
+//! 1. every body's needed acceleration is the `pd` law's (feed-forward from the smoothed
+//!    capture plus PD feedback on its position and orientation, see [`crate::controller`]),
+//!    so body `i` needs the force `P_i = m_i·(a_i − g)` and the torque
+//!    `T_i = I_i·α_i + ω_i × I_i·ω_i` besides gravity;
+//! 2. the whole figure's need `(Σ P_i, Σ T_i + (x_i − x_root) × P_i)` is split between the
+//!    ground contacts of the simulated bodies (inside their friction cones) and a residual on
+//!    the root, minimising the residual ([`contact_split`]);
+//! 3. a leaf-to-root Newton–Euler pass turns the needs and the planned contact forces into
+//!    one torque per link ([`newton_euler`]), cut to the joint's torque limit;
+//! 4. each link's torque is applied to its child and the opposite to its parent; the root
+//!    gets the residual the pass leaves it, or nothing with `residual = false`.
+//!
+//! The links' constraint forces and the ground's contact forces are Rapier's own; no body but
+//! a root gets an external force or torque.
+
+pub mod contact_split;
+pub mod newton_euler;
+
+use crate::body_plan::{BodyPlan, BodyShape};
+use crate::setup::RunSetup;
+use contact_split::{split_wrench, ContactPoint, SplitProblem};
+use glam::DVec3;
+use newton_euler::{joint_wrenches, BodyNeed, LinkGeometry};
+
+/// A body end within this distance (metres, scaled with the figure) of the ground counts as
+/// touching it.
+pub const CONTACT_TOLERANCE: f64 = 0.01;
+
+/// A contact is planned only where the capture stands too: the same point of the target pose
+/// within this distance (m) of the ground…
+pub const TARGET_CONTACT_HEIGHT: f64 = 0.03;
+
+/// …and moving slower than this (m/s). Otherwise the ground is not asked to carry anything
+/// there (a trailing toe would be pressed into the floor and never lift).
+pub const TARGET_CONTACT_SPEED: f64 = 0.5;
+
+/// What the law applied in one frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TorqueStep {
+    /// Force and torque to apply to each body.
+    pub controls: Vec<(DVec3, DVec3)>,
+    /// Each link's torque (on its child).
+    pub link_torques: Vec<DVec3>,
+    /// Whether each link's torque was cut to its limit.
+    pub limited: Vec<bool>,
+    /// Total force the planned contacts carry.
+    pub planned_contact: DVec3,
+}
+
+/// The ground as the contact search sees it (simulation units).
+#[derive(Debug, Clone, Copy)]
+struct Ground {
+    normal: DVec3,
+    height: f64,
+    friction: f64,
+    tolerance: f64,
+}
+
+/// The configured law for one run.
+#[derive(Debug, Clone)]
+pub struct TorqueLaw {
+    residual: bool,
+    links: Vec<LinkGeometry>,
+    ground: Option<Ground>,
+    radius: f64,
+    weight: f64,
+    height: f64,
+    root: usize,
+    target_height: f64,
+    target_speed: f64,
+}
+
+/// A body's frame: origin and orientation (simulation coordinates).
+pub type Pose = (DVec3, glam::DQuat);
+
+impl TorqueLaw {
+    /// The law for `plan` under `setup`, for a figure of `total_mass` (simulation units).
+    pub fn new(plan: &BodyPlan, setup: &RunSetup, total_mass: f64) -> TorqueLaw {
+        let torque = setup.torque.as_ref();
+        let links = plan
+            .links
+            .iter()
+            .map(|l| LinkGeometry {
+                parent: l.parent,
+                child: l.child,
+                point: DVec3::ZERO,
+                limit: torque.and_then(|t| t.max_torque[l.joint]),
+                actuated: setup.joints[l.joint].controlled && plan.bodies[l.child].controlled,
+            })
+            .collect();
+        let length_unit = setup.figure_height / 1.7;
+        TorqueLaw {
+            residual: torque.is_none_or(|t| t.residual),
+            links,
+            ground: setup.ground.map(|g| Ground {
+                normal: g.normal.as_dvec3(),
+                height: f64::from(g.height),
+                friction: f64::from(g.friction),
+                tolerance: CONTACT_TOLERANCE * length_unit,
+            }),
+            radius: setup.body_radius,
+            weight: total_mass * setup.gravity.max(1e-9),
+            height: setup.figure_height,
+            root: plan.root_body().unwrap_or(0),
+            target_height: TARGET_CONTACT_HEIGHT * length_unit,
+            target_speed: TARGET_CONTACT_SPEED * length_unit,
+        }
+    }
+
+    /// The points where bodies with a ground collider touch the ground: each capsule end,
+    /// heel or sphere whose surface is within [`CONTACT_TOLERANCE`] of the plane, projected onto it.
+    /// `poses[i]` is body `i`'s (origin, rotation).
+    /// A point counts only where the capture's pose stands there too (see
+    /// [`TARGET_CONTACT_HEIGHT`]): `targets[i]` and `next_targets[i]` are body `i`'s target
+    /// poses at this frame and the next, `dt` the frame time.
+    pub fn contact_points(&self, plan: &BodyPlan, poses: &[Pose], targets: &[Pose], next_targets: &[Pose], dt: f64) -> Vec<ContactPoint> {
+        let Some(g) = self.ground else { return Vec::new() };
+        let at = |pose: &Pose, end: DVec3| pose.0 + pose.1 * end;
+        let mut out = Vec::new();
+        for (i, b) in plan.bodies.iter().enumerate().filter(|(_, b)| b.ground_contact) {
+            let (origin, rotation) = poses[i];
+            let mut ends: Vec<DVec3> = match b.shape {
+                BodyShape::Capsule { half, .. } => vec![half.as_dvec3(), -half.as_dvec3()],
+                BodyShape::Sphere { .. } => vec![DVec3::ZERO],
+            };
+            ends.extend(b.heel.map(|h| h.as_dvec3()));
+            for end in &ends {
+                let p = origin + rotation * *end;
+                let gap = g.normal.dot(p) - g.height - self.radius;
+                let target = at(&targets[i], *end);
+                let target_gap = g.normal.dot(target) - g.height - self.radius;
+                let target_speed = (at(&next_targets[i], *end) - target).length() / dt;
+                let standing = target_gap < self.target_height && target_speed < self.target_speed;
+                if gap < g.tolerance && standing {
+                    out.push(ContactPoint { body: i, point: p - (gap + self.radius) * g.normal });
+                }
+            }
+        }
+        out
+    }
+
+    /// The controls for one frame: `needs` per body, the world point of each link, the
+    /// contacts found by [`TorqueLaw::contact_points`].
+    pub fn step(&self, needs: &[BodyNeed], link_points: &[DVec3], contacts: &[ContactPoint]) -> TorqueStep {
+        let reference = needs[self.root].com;
+        let force: DVec3 = needs.iter().map(|b| b.force).sum();
+        let torque: DVec3 = needs.iter().map(|b| b.torque + (b.com - reference).cross(b.force)).sum();
+        let problem = SplitProblem {
+            force,
+            torque,
+            reference,
+            normal: self.ground.map_or(DVec3::Z, |g| g.normal),
+            friction: self.ground.map_or(0.0, |g| g.friction),
+            weight: self.weight,
+            height: self.height,
+        };
+        let split = split_wrench(&problem, contacts);
+        let planned: Vec<(usize, DVec3, DVec3)> = contacts.iter().zip(&split.contact_forces).map(|(c, f)| (c.body, c.point, *f)).collect();
+        let links: Vec<LinkGeometry> = self.links.iter().zip(link_points).map(|(l, &point)| LinkGeometry { point, ..*l }).collect();
+        let pass = joint_wrenches(needs, &links, &planned);
+        let mut controls = vec![(DVec3::ZERO, DVec3::ZERO); needs.len()];
+        for (l, t) in links.iter().zip(&pass.link_torques) {
+            controls[l.child].1 += *t;
+            controls[l.parent].1 -= *t;
+        }
+        if self.residual {
+            for &(body, f, t) in &pass.root_residuals {
+                controls[body].0 += f;
+                controls[body].1 += t;
+            }
+        }
+        TorqueStep { controls, link_torques: pass.link_torques, limited: pass.limited, planned_contact: split.contact_forces.iter().sum() }
+    }
+}

@@ -1,0 +1,187 @@
+//! The `torque` controller's physical invariants: it moves the figure by joint torques alone
+//! (equal and opposite on the two bodies of each link) plus, when allowed, a residual on the
+//! root; with no gravity, ground or residual the figure's momentum is conserved while its
+//! joints move; a figure holding a standing pose stays up on torques alone; the ground carries
+//! the weight of a walk while the residual stays small. If any of these broke, the mode would
+//! be a puppet again (or a figure that cannot stand), whatever its tracking error.
+
+use glam::DVec3;
+use mocapsim_bvh::{write_bvh, Bvh, Capture, CaptureOptions, Motion, TPosePolicy};
+use mocapsim_sim::{run, BodyModel, ControllerKind, JointFrame, PreparedCapture, Record, SimConfig, Simulation};
+
+fn fixture(name: &str) -> PreparedCapture {
+    let path = format!("{}/../fixtures/bvh/{name}.bvh", env!("CARGO_MANIFEST_DIR"));
+    PreparedCapture::new(&Capture::load(&path, CaptureOptions::default()).unwrap())
+}
+
+fn torque(residual: bool) -> SimConfig {
+    SimConfig { controller: ControllerKind::Torque, model: BodyModel::Constrained, residual, ..SimConfig::default() }
+}
+
+fn simulate_frames(capture: &PreparedCapture, config: &SimConfig, frames: usize, mut each: impl FnMut(&Simulation)) {
+    let frame = |k: usize| JointFrame { positions: capture.positions(k), rotations: Some(capture.rotations(k)), velocities: None };
+    let mut sim = Simulation::new(capture, config, frame(0)).unwrap();
+    for k in 1..frames {
+        sim.step(frame(k)).unwrap();
+        each(&sim);
+    }
+}
+
+#[test]
+fn only_the_root_gets_an_external_force_and_torques_come_in_pairs() {
+    let capture = fixture("02_01");
+    for residual in [true, false] {
+        let config = torque(residual);
+        let mut checked = 0;
+        // With the residual off the figure falls after about 40 frames of 02_01.
+        simulate_frames(&capture, &config, if residual { 120 } else { 35 }, |sim| {
+            let plan = sim.plan();
+            let root = plan.root_body().unwrap();
+            let controls = sim.applied_controls();
+            let mut pairs = vec![DVec3::ZERO; controls.len()];
+            for (link, t) in plan.links.iter().zip(sim.link_torques()) {
+                pairs[link.child] += *t;
+                pairs[link.parent] -= *t;
+            }
+            let scale = pairs.iter().map(|t| t.length()).fold(1e-3, f64::max);
+            for (i, (force, torque)) in controls.iter().enumerate() {
+                if i == root {
+                    if !residual {
+                        assert_eq!(force.length(), 0.0, "root force with the residual off");
+                        assert!((torque.as_dvec3() - pairs[i]).length() < 1e-5 * scale);
+                    }
+                    continue;
+                }
+                // Read back from Rapier: no external force, and the torque is the links' pairs.
+                assert_eq!(force.length(), 0.0, "body {i} (joint {}) got a force", plan.bodies[i].joint);
+                assert!((torque.as_dvec3() - pairs[i]).length() < 1e-5 * scale, "body {i}: {torque} vs {}", pairs[i]);
+            }
+            if !residual {
+                let net: DVec3 = controls.iter().map(|c| c.1.as_dvec3()).sum();
+                assert!(net.length() < 1e-5 * scale, "net external torque {net}");
+            }
+            checked += 1;
+        });
+        assert_eq!(checked, if residual { 119 } else { 34 });
+    }
+}
+
+/// Linear momentum is conserved to about 1e-6 of the bodies' summed momenta; angular momentum
+/// is not: Rapier's joint motors, which carry the links' orientation feedback, leak it
+/// (measured 0.2 of the bodies' summed momenta over 100 frames of 02_01; about 1e-3 without
+/// motors). This bound pins today's leak so that a change adding more shows; the cause is
+/// open (see docs/results.md).
+const ANGULAR_DRIFT: f64 = 0.3;
+
+#[test]
+fn without_gravity_ground_or_residual_momentum_is_conserved_while_the_joints_move() {
+    let capture = fixture("02_01");
+    let config = SimConfig { gravity: 0.0, ground: false, ..torque(false) };
+    let frame = |k: usize| JointFrame { positions: capture.positions(k), rotations: Some(capture.rotations(k)), velocities: None };
+    let mut sim = Simulation::new(&capture, &config, frame(0)).unwrap();
+    let (p0, l0) = sim.total_momentum();
+    // The momentum scale: the sum of every body's momentum magnitude (what "relative" is to).
+    let scale = |sim: &Simulation| sim.momenta().iter().map(|(p, l)| f64::from(p.length() + l.length())).sum::<f64>();
+    let s0 = scale(&sim);
+    let mut turned = 0.0f64;
+    let start: Vec<_> = sim.body_poses().iter().map(|b| b.rotation).collect();
+    let (mut worst_p, mut worst_l) = (0.0f64, 0.0f64);
+    // 60 frames: a floating figure that cannot follow its walking targets is more than five
+    // figure heights from them ("diverged") after about 100.
+    for k in 1..60 {
+        if let Err(e) = sim.step(frame(k)) {
+            panic!("{e} (frame {k}); drift so far: linear {worst_p:.2e}, angular {worst_l:.2e}");
+        }
+        let (p, l) = sim.total_momentum();
+        let s = s0.max(scale(&sim));
+        worst_p = worst_p.max((p - p0).length() / s);
+        worst_l = worst_l.max((l - l0).length() / s);
+    }
+    eprintln!("relative drift: linear {worst_p:.2e}, angular {worst_l:.2e}");
+    assert!(worst_p < 1e-5, "linear momentum drifted by {worst_p:.2e} of the bodies' momenta");
+    assert!(worst_l < ANGULAR_DRIFT, "angular momentum drifted by {worst_l:.2e} of the bodies' momenta");
+    for (b, q0) in sim.body_poses().iter().zip(&start) {
+        turned = turned.max(b.rotation.angle_between(*q0));
+    }
+    assert!(turned > 0.3, "the joints should have moved (largest turn {turned} rad)");
+}
+
+/// A capture that holds frame 1 of `name` for `frames` frames.
+fn standing(name: &str, frames: usize) -> PreparedCapture {
+    let path = format!("{}/../fixtures/bvh/{name}.bvh", env!("CARGO_MANIFEST_DIR"));
+    let capture = Capture::load(&path, CaptureOptions { tpose: TPosePolicy::Keep, ..CaptureOptions::default() }).unwrap();
+    let bvh = &capture.bvh;
+    let row = bvh.motion.frame(1).to_vec();
+    let values: Vec<f64> = (0..frames).flat_map(|_| row.iter().copied()).collect();
+    let held = Bvh { skeleton: bvh.skeleton.clone(), motion: Motion::new(bvh.motion.frame_time(), bvh.skeleton.channel_count(), values).unwrap() };
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("standing.bvh");
+    let mut bytes = Vec::new();
+    write_bvh(&held, &mut bytes).unwrap();
+    std::fs::write(&file, bytes).unwrap();
+    PreparedCapture::new(&Capture::load(&file, CaptureOptions { tpose: TPosePolicy::Keep, ..CaptureOptions::default() }).unwrap())
+}
+
+#[test]
+fn a_figure_holding_a_standing_pose_for_two_seconds_stays_up_on_torques_alone() {
+    let capture = standing("12_01", 241);
+    let out = run(&capture, &torque(false), Record::default()).unwrap();
+    let m = &out.metrics;
+    assert_eq!(m.fell_at_frame, None, "it fell");
+    assert_eq!(m.frames, 240);
+    assert_eq!(m.external_wrench.force_max_pct_weight, 0.0, "residual off means no external force");
+    // The ground carries the weight (within the few per cent of settling onto it).
+    assert!((m.contact.mean_pct_weight - 100.0).abs() < 5.0, "ground carried {} %", m.contact.mean_pct_weight);
+    // 25 mm: the error goal of the torque mode for walking; standing still must meet it.
+    assert!(m.mpjpe_mm < 25.0, "mean error {} mm", m.mpjpe_mm);
+}
+
+#[test]
+fn a_walk_is_carried_by_the_ground_with_a_small_residual() {
+    let capture = fixture("02_01");
+    let out = run(&capture, &torque(true), Record::default()).unwrap();
+    let m = &out.metrics;
+    assert_eq!(m.fell_at_frame, None);
+    // The goals with margin: ≤ 25 mm mean error, ≤ 5 % of the weight as residual
+    // (measured 4.3 mm and 4.8 %; the bounds leave room for solver changes, not for a puppet,
+    // which needs 100 %).
+    assert!(m.mpjpe_mm < 25.0, "mean error {} mm", m.mpjpe_mm);
+    assert!(m.external_wrench.force_mean_pct_weight < 10.0, "residual {} % of weight", m.external_wrench.force_mean_pct_weight);
+    assert!(m.contact.mean_pct_weight > 90.0, "ground carried {} %", m.contact.mean_pct_weight);
+    // The same walk under pd: the controller carries the weight, the ground nothing.
+    let pd = run(&capture, &SimConfig::default(), Record::default()).unwrap().metrics;
+    assert!(pd.external_wrench.force_mean_pct_weight > 90.0, "pd residual {} %", pd.external_wrench.force_mean_pct_weight);
+    // Joint torques are reported for torque runs only.
+    assert!(m.joints.iter().any(|j| j.torque_rms_nm.is_some_and(|t| t > 1.0)));
+    assert!(pd.joints.iter().all(|j| j.torque_rms_nm.is_none()));
+    // The masses are de Leva's over 70 kg.
+    assert!((out.info.body_mass - 70.0).abs() < 1.0, "{} kg", out.info.body_mass);
+}
+
+#[test]
+fn the_floor_is_fitted_through_the_stance_feet_and_the_capture_stands_on_it() {
+    let capture = fixture("02_01");
+    let out = run(&capture, &torque(true), Record::default()).unwrap();
+    // 02_01's lowest toe rises by ~5.7 cm over the walk: a tilt of about a degree.
+    let tilt = out.info.floor_tilt_deg.unwrap();
+    assert!((0.3..2.0).contains(&tilt), "tilt {tilt}°");
+    assert_eq!(out.info.floor_fit, Some("stance"));
+    let p = out.metrics.plausibility.as_ref().unwrap();
+    assert!(p.capture.penetration_mm < 2.0 && p.capture.float_mm < 10.0, "{p:?}");
+    // The simulated feet skate little more than the capture's (measured 2.2 vs 1.0 mm/frame).
+    assert!(p.sim.skate_mm < 4.0 * p.capture.skate_mm.max(0.5), "{p:?}");
+}
+
+#[test]
+fn torque_limits_cut_and_report() {
+    let capture = fixture("02_01");
+    let mut config = torque(true);
+    config.frames = Some([1, 60]);
+    config.max_torque.insert("LeftUpLeg".into(), 5.0);
+    let out = run(&capture, &config, Record::default()).unwrap();
+    let knee_link = out.metrics.joints.iter().find(|j| j.name == "LeftUpLeg").unwrap();
+    assert!(knee_link.torque_limited_frames > 0, "{knee_link:?}");
+    assert!(knee_link.torque_peak_nm.unwrap() <= 5.0 + 1e-6, "{knee_link:?}");
+    let other = out.metrics.joints.iter().find(|j| j.name == "RightUpLeg").unwrap();
+    assert_eq!(other.torque_limited_frames, 0);
+}
