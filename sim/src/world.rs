@@ -23,6 +23,9 @@ const PGS_ITERATIONS_DEMANDING: usize = 4;
 /// as fast (stiffness `Kp·G²`, damping `Kf·G`); implicit motors stay stable there.
 pub const LINK_MOTOR_GAIN: f32 = 2.0;
 
+/// The ground contact's spring frequency under the `torque` law (Hz).
+pub const TORQUE_GROUND_FREQUENCY: f32 = 300.0;
+
 /// A body's initial pose and velocity.
 #[derive(Debug, Clone, Copy)]
 pub struct InitialBody {
@@ -98,6 +101,13 @@ impl PhysicsWorld {
         params.length_unit = (setup.figure_height / 1.7) as f32;
         // The ground is a half-space, which nothing can tunnel through; CCD would only cost time.
         params.max_ccd_substeps = 0;
+        if setup.torque.is_some() {
+            // Under `torque` the ground carries the figure's weight: Rapier's default static
+            // contact spring (60 Hz) lets the feet sink 7 mm into it (02_01); 300 Hz keeps them
+            // within a millimetre.
+            params.static_contact_softness.natural_frequency = TORQUE_GROUND_FREQUENCY;
+            params.contact_softness.natural_frequency = TORQUE_GROUND_FREQUENCY;
+        }
         let mut w = PhysicsWorld {
             gravity: -up * setup.gravity as f32,
             params,

@@ -27,12 +27,14 @@ use glam::DVec3;
 use newton_euler::{joint_wrenches, BodyNeed, LinkGeometry};
 
 /// A body end within this distance (metres, scaled with the figure) of the ground counts as
-/// touching it.
-pub const CONTACT_TOLERANCE: f64 = 0.01;
+/// touching it, or about to: a figure that the residual holds where a hovering capture puts it
+/// would otherwise never land (CMU 131_01: 1 cm leaves 74 % of the weight to the residual,
+/// 3 cm 11 %).
+pub const CONTACT_TOLERANCE: f64 = 0.03;
 
 /// A contact is planned only where the capture stands too: the same point of the target pose
 /// within this distance (m) of the ground…
-pub const TARGET_CONTACT_HEIGHT: f64 = 0.03;
+pub const TARGET_CONTACT_HEIGHT: f64 = 0.05;
 
 /// …and moving slower than this (m/s). Otherwise the ground is not asked to carry anything
 /// there (a trailing toe would be pressed into the floor and never lift).
