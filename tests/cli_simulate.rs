@@ -24,7 +24,8 @@ fn metrics_json_has_the_documented_keys_and_meets_the_targets() {
     assert_eq!(v["joints"].as_array().unwrap().len(), 31);
     assert!(v["joints"][0].get("name").is_some() && v["joints"][0].get("mean_sq_err").is_some() && v["joints"][0].get("var").is_some());
     let trace = std::fs::read_to_string(&t).unwrap();
-    assert_eq!(trace.lines().next(), Some("frame,time,joint,sq_err,err_mm"));
+    // The documented columns first (tools read them by position), then the physics columns.
+    assert_eq!(trace.lines().next(), Some("frame,time,joint,sq_err,err_mm,torque_nm,grf_n,external_force_n"));
     assert_eq!(trace.lines().count(), 1 + 522 * 31);
     assert!(std::fs::read(&p).unwrap().starts_with(b"\x89PNG"));
     let table = stdout(&o);
