@@ -1,5 +1,6 @@
 //! Stills of chosen file frames of a playback: one panel per frame, side by side, each with the
-//! ghost and the simulated bodies overlaid and the camera fitted to that frame.
+//! ghost and the simulated bodies overlaid and the camera fitted to that frame (and, for runs
+//! that show them by default, the force arrows, as in the window).
 
 use image::RgbaImage;
 
@@ -53,12 +54,17 @@ pub fn frame_indices(playback: &Playback, frames: &[usize]) -> Result<Vec<usize>
         .collect()
 }
 
-/// The scene of each of `frames` (file frame numbers), framed for panels of `size` pixels.
+/// The scene of each of `frames` (file frame numbers), framed for panels of `size` pixels, with
+/// the force arrows when the run shows them by default (`torque` runs).
 pub fn panel_scenes(playback: &Playback, frames: &[usize], size: (u32, u32)) -> Result<Vec<SceneFrame>, PanelsError> {
     let aspect = size.0 as f32 / size.1.max(1) as f32;
+    let forces = playback.forces.as_ref().is_some_and(|f| f.shown_by_default);
     Ok(frame_indices(playback, frames)?
         .into_iter()
-        .map(|i| SceneFrame::from_playback(playback, i, OrbitCamera::default()).framed(aspect))
+        .map(|i| {
+            let scene = SceneFrame::from_playback(playback, i, OrbitCamera::default()).framed(aspect);
+            if forces { scene.with_forces(playback, i) } else { scene }
+        })
         .collect())
 }
 

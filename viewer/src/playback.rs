@@ -5,6 +5,8 @@
 
 use glam::Vec3;
 
+use crate::forces::RunForces;
+
 /// Everything the viewer draws for a whole run, in a Y-up render space, metres.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Playback {
@@ -28,6 +30,8 @@ pub struct Playback {
     pub diverged_at: Option<usize>,
     /// Ground plane height (Y); `None` = no ground.
     pub floor_height: Option<f32>,
+    /// The run's residual and ground forces per frame; `None` when the simulator gave none.
+    pub forces: Option<RunForces>,
 }
 
 /// One simulated rigid body's collision shape at one frame.
@@ -131,6 +135,11 @@ impl Playback {
         if let Some(&j) = self.body_joint.iter().find(|&&j| j >= joints) {
             return Err(format!("body_joint refers to joint {j}, outside 0..{joints}"));
         }
+        if let Some(f) = &self.forces
+            && f.frames.len() != frames
+        {
+            return Err(format!("forces has {} frames, expected {frames}", f.frames.len()));
+        }
         if let Some(d) = self.diverged_at
             && d >= frames
         {
@@ -182,6 +191,7 @@ mod tests {
             sq_error: vec![vec![1.0, 3.0]; 3],
             diverged_at: None,
             floor_height: Some(0.0),
+            forces: None,
         }
     }
 
@@ -212,6 +222,10 @@ mod tests {
         let mut p = tiny();
         p.diverged_at = Some(3);
         assert!(p.validate().unwrap_err().contains("diverged_at"));
+
+        let mut p = tiny();
+        p.forces = Some(RunForces { frames: vec![None; 2], ..Default::default() });
+        assert!(p.validate().unwrap_err().contains("forces"));
 
         let mut p = tiny();
         p.frame_time = 0.0;

@@ -41,8 +41,8 @@ pub enum Event {
     Simulated {
         /// SimConfig the run used.
         settings: SimConfig,
-        /// The run, or the backend's error.
-        result: Result<Playback, String>,
+        /// The run (boxed: a playback is large beside the other events), or the backend's error.
+        result: Result<Box<Playback>, String>,
     },
     /// A scenario file was read.
     ScenarioLoaded(Result<SimConfig, String>),
@@ -160,7 +160,7 @@ impl Worker {
                 }),
                 Err(e) => Err(format!("invalid settings: {e}")),
             };
-            let _ = tx.send(Event::Simulated { settings, result });
+            let _ = tx.send(Event::Simulated { settings, result: result.map(Box::new) });
             notify();
         });
     }

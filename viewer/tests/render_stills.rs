@@ -1,4 +1,5 @@
-//! Headless rendering: bodies, ghost, grid, highlight and depth order show up in the image.
+//! Headless rendering: bodies, ghost, grid, highlight, depth order and force arrows show up in
+//! the image.
 
 mod support;
 
@@ -50,6 +51,11 @@ fn is_highlight(p: &image::Rgba<u8>) -> bool {
     r > 150 && g > 110 && b < 60 && (r - g) < 45
 }
 
+fn is_ground_arrow(p: &image::Rgba<u8>) -> bool {
+    let [r, g, b, _] = p.0.map(i32::from);
+    g > r + 60 && g > b + 60
+}
+
 fn count(img: &RgbaImage, f: fn(&image::Rgba<u8>) -> bool) -> usize {
     img.pixels().filter(|p| f(p)).count()
 }
@@ -89,6 +95,7 @@ fn synthetic(offset: f32) -> SceneFrame {
         bones: vec![(0, 1), (1, 2), (2, 3)],
         floor_height: Some(0.0),
         highlight_joint: None,
+        arrows: vec![],
     }
     .framed(SIZE.0 as f32 / SIZE.1 as f32)
 }
@@ -115,6 +122,19 @@ fn scene_shows_bodies_and_ghost() {
         count(&img, is_ghost)
     );
     assert_eq!(count(&img, is_highlight), 0);
+}
+
+#[test]
+fn force_arrows_are_drawn_only_when_the_frame_has_them() {
+    use mocapsim_viewer::forces::{Arrow, ForceKind};
+    let plain = synthetic(0.0);
+    let mut with = plain.clone();
+    with.arrows = vec![Arrow { kind: ForceKind::Ground, tail: Vec3::new(-0.5, 0.0, 0.0), tip: Vec3::new(-0.5, 0.9, 0.0) }];
+    let Some(img) = stills(&[plain, with], SIZE) else { return };
+    let (w, h) = SIZE;
+    let green = |x0: u32| (0..h).flat_map(|y| (x0..x0 + w).map(move |x| (x, y))).filter(|&(x, y)| is_ground_arrow(img.get_pixel(x, y))).count();
+    assert_eq!(green(0), 0, "no arrow, no green");
+    assert!(green(w) > 100, "too few arrow pixels: {}", green(w));
 }
 
 #[test]
@@ -173,6 +193,7 @@ fn nearer_body_hides_farther_one_whatever_the_order() {
         bones: vec![],
         floor_height: None,
         highlight_joint: Some(7),
+        arrows: vec![],
     };
     let frames = [
         make(vec![near, far], vec![0, 7]),
@@ -255,6 +276,7 @@ fn ghost_inside_a_body_still_shows_through() {
         bones: vec![(0, 1)],
         floor_height: None,
         highlight_joint: None,
+        arrows: vec![],
     };
     let without = SceneFrame {
         ghost_joints: vec![],

@@ -99,6 +99,8 @@ struct ViewerApp {
     /// Settings of the run in `playback`: what the BVH and metrics exports write.
     shown: Option<SimConfig>,
     mean_series: Vec<[f64; 2]>,
+    /// The shown run's force series (residual, ground-carried), when it has forces.
+    force_series: Option<plot::ForceSeries>,
     timeline: Timeline,
     view: View3d,
     selected: Option<usize>,
@@ -142,6 +144,7 @@ impl ViewerApp {
             playback: None,
             shown: None,
             mean_series: Vec::new(),
+            force_series: None,
             timeline: Timeline::default(),
             view: View3d::default(),
             selected: None,
@@ -164,7 +167,7 @@ impl ViewerApp {
                     result: Ok(playback),
                 } => {
                     self.shown = Some(settings);
-                    self.set_playback(playback);
+                    self.set_playback(*playback);
                 }
                 Event::Simulated {
                     settings,
@@ -197,6 +200,7 @@ impl ViewerApp {
         let aspect = self.view.size_px.0 as f32 / self.view.size_px.1.max(1) as f32;
         self.view.frame_once(&playback, aspect);
         self.mean_series = plot::mean_error_series(&playback);
+        self.force_series = plot::force_series(&playback);
         self.timeline.index = self.timeline.index.min(playback.num_frames().saturating_sub(1));
         let joints = playback.joint_names.len();
         self.selected = self.selected.filter(|&j| j < joints);
@@ -280,6 +284,14 @@ impl ViewerApp {
                     crate::render::SceneFrame::from_playback(p, self.timeline.index, self.view.camera);
                 self.view.camera.frame_scene(frame.points(), aspect);
             }
+            if let Some(p) = self.playback.as_ref().filter(|p| p.forces.is_some()) {
+                let mut shown = self.view.shows_forces(p);
+                let hint = "Arrows of the residual (pink, at the root) and the ground reaction (green, \
+                            at the feet), body weight = half the figure's height; and their plot";
+                if ui.checkbox(&mut shown, "forces").on_hover_text(hint).changed() {
+                    self.view.forces = Some(shown);
+                }
+            }
         });
         match (self.selected, &self.playback) {
             (Some(j), Some(p)) => {
@@ -355,7 +367,14 @@ impl eframe::App for ViewerApp {
                 .resizable(true)
                 .default_size(190.0)
                 .show(ui, |ui| {
-                    plot::error_plot(ui, p, &self.mean_series, joint, self.timeline.index);
+                    let index = self.timeline.index;
+                    match self.force_series.as_ref().filter(|_| self.view.shows_forces(p)) {
+                        Some(forces) => ui.columns(2, |columns| {
+                            plot::error_plot(&mut columns[0], p, &self.mean_series, joint, index);
+                            plot::force_plot(&mut columns[1], p, forces, index);
+                        }),
+                        None => plot::error_plot(ui, p, &self.mean_series, joint, index),
+                    }
                 });
         }
         let central = egui::CentralPanel::no_frame().show(ui, |ui| match &self.playback {

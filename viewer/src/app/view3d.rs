@@ -93,6 +93,8 @@ pub struct View3d {
     pub camera: OrbitCamera,
     /// Keep the root joint in the centre of the view.
     pub follow_root: bool,
+    /// Whether the user chose to show the force arrows; `None` follows the run's default.
+    pub forces: Option<bool>,
     /// Whether the camera has been fitted to a playback yet.
     framed: bool,
     /// Size of the view in pixels at the last frame (for PNG stills).
@@ -104,6 +106,7 @@ impl Default for View3d {
         View3d {
             camera: OrbitCamera::default(),
             follow_root: false,
+            forces: None,
             framed: false,
             size_px: (800, 600),
         }
@@ -134,7 +137,14 @@ impl View3d {
         self.framed = true;
     }
 
-    /// The scene for frame `index` from the current camera (following the root if asked).
+    /// Whether the force arrows of `playback` are drawn: as the user chose, else when the run's
+    /// controller shows them by default (`torque`).
+    pub fn shows_forces(&self, playback: &Playback) -> bool {
+        self.forces.unwrap_or_else(|| playback.forces.as_ref().is_some_and(|f| f.shown_by_default))
+    }
+
+    /// The scene for frame `index` from the current camera (following the root if asked), with
+    /// the force arrows when they are shown.
     pub fn scene(&mut self, playback: &Playback, index: usize, highlight: Option<usize>) -> SceneFrame {
         if self.follow_root
             && let Some(&root) = playback.ghost.get(index).and_then(|g| g.first())
@@ -142,6 +152,9 @@ impl View3d {
             self.camera.follow(root);
         }
         let mut frame = SceneFrame::from_playback(playback, index, self.camera);
+        if self.shows_forces(playback) {
+            frame = frame.with_forces(playback, index);
+        }
         frame.highlight_joint = highlight;
         frame
     }
@@ -233,6 +246,21 @@ pub fn joint_tooltip(playback: &Playback, index: usize, joint: usize) -> String 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn force_arrows_follow_the_run_until_the_user_chooses() {
+        let forces = |shown_by_default| crate::forces::RunForces { shown_by_default, ..Default::default() };
+        let torque = Playback { forces: Some(forces(true)), ..Default::default() };
+        let pd = Playback { forces: Some(forces(false)), ..Default::default() };
+        let mut view = View3d::default();
+        assert!(view.shows_forces(&torque));
+        assert!(!view.shows_forces(&pd));
+        assert!(!view.shows_forces(&Playback::default()));
+        view.forces = Some(true);
+        assert!(view.shows_forces(&pd));
+        view.forces = Some(false);
+        assert!(!view.shows_forces(&torque));
+    }
 
     #[test]
     fn tooltip_names_joint_and_error() {

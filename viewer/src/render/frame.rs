@@ -3,6 +3,7 @@
 use glam::Vec3;
 
 use crate::camera::OrbitCamera;
+use crate::forces::Arrow;
 use crate::playback::{BodyShape, Playback};
 
 /// Radius of a ghost joint sphere, metres (also used for picking ghost joints).
@@ -27,6 +28,9 @@ pub struct SceneFrame {
     pub floor_height: Option<f32>,
     /// Joint drawn highlighted, together with its bodies.
     pub highlight_joint: Option<usize>,
+    /// Force arrows (residual, ground reaction), drawn with the ghost so they show through
+    /// the bodies.
+    pub arrows: Vec<Arrow>,
 }
 
 impl SceneFrame {
@@ -40,10 +44,18 @@ impl SceneFrame {
             bones: playback.bones.clone(),
             floor_height: playback.floor_height,
             highlight_joint: None,
+            arrows: Vec::new(),
         }
     }
 
-    /// Points that bound everything drawn (grid excluded).
+    /// Returns the frame with the force arrows of frame `index` of `playback` (none if the
+    /// playback has no forces).
+    pub fn with_forces(mut self, playback: &Playback, index: usize) -> SceneFrame {
+        self.arrows = playback.forces.as_ref().map_or_else(Vec::new, |f| f.arrows(index));
+        self
+    }
+
+    /// Points that bound everything drawn (grid and force arrows excluded).
     pub fn points(&self) -> Vec<Vec3> {
         let mut pts: Vec<Vec3> = self.bodies.iter().flat_map(|b| b.extent_points()).collect();
         pts.extend(self.ghost_joints.iter().copied());

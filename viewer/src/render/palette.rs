@@ -8,6 +8,10 @@ pub const GHOST: Vec4 = Vec4::new(0.15, 0.55, 1.0, 0.45);
 pub const GHOST_HIGHLIGHT: Vec4 = Vec4::new(1.0, 0.2, 0.8, 0.8);
 /// Highlighted (selected or hovered) simulated body.
 pub const HIGHLIGHT: Vec4 = Vec4::new(1.0, 0.85, 0.05, 1.0);
+/// Arrow of the controller's external (residual) force.
+pub const RESIDUAL: Vec4 = Vec4::new(1.0, 0.1, 0.55, 0.95);
+/// Arrow of the ground's reaction force.
+pub const GROUND: Vec4 = Vec4::new(0.2, 0.95, 0.3, 0.95);
 /// Clear colour behind the scene.
 pub const BACKGROUND: wgpu::Color = wgpu::Color {
     r: 0.012,

@@ -7,6 +7,14 @@ use wgpu::util::DeviceExt;
 use super::frame::{GHOST_BONE_RADIUS, GHOST_JOINT_RADIUS, SceneFrame};
 use super::mesh::{MeshVertex, capsule_mesh};
 use super::palette;
+use crate::forces::ForceKind;
+
+/// Radius of a force arrow's shaft, metres.
+const ARROW_RADIUS: f32 = 0.014;
+/// Longest arrow head, metres (shorter arrows get a head a quarter of their length).
+const ARROW_HEAD: f32 = 0.12;
+/// Arrows shorter than this (m) get narrower heads, so a small force is not drawn as a blob.
+const ARROW_FULL_HEAD: f32 = 0.3;
 
 /// Depth buffer format the scene pipelines expect.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
@@ -257,7 +265,34 @@ fn build_instances(frame: &SceneFrame) -> (Vec<Instance>, Vec<Instance>) {
             })
             .filter(Instance::is_finite),
     );
+    for arrow in &frame.arrows {
+        let color = match arrow.kind {
+            ForceKind::Residual => palette::RESIDUAL,
+            ForceKind::Ground => palette::GROUND,
+        };
+        ghost.extend(
+            arrow_parts(arrow.tail, arrow.tip)
+                .into_iter()
+                .map(|(a, b, r)| Instance::new(a, b, r, color))
+                .filter(Instance::is_finite),
+        );
+    }
     (opaque, ghost)
+}
+
+/// The capsules of an arrow from `tail` to `tip`: a shaft, then a head of three capsules
+/// narrowing towards the tip (narrower for short arrows); nothing for an arrow under a
+/// millimetre.
+fn arrow_parts(tail: Vec3, tip: Vec3) -> Vec<(Vec3, Vec3, f32)> {
+    let length = tail.distance(tip);
+    if length.is_nan() || length < 1e-3 {
+        return Vec::new();
+    }
+    let step = (tip - tail) / length * (0.25 * length).min(ARROW_HEAD) / 3.0;
+    let base = tip - 3.0 * step;
+    let width = ARROW_RADIUS * (length / ARROW_FULL_HEAD).clamp(1.0 / 3.0, 1.0);
+    let head = (0..3).map(|k| (base + k as f32 * step, base + (k + 1) as f32 * step, width * (3 - k) as f32));
+    std::iter::once((tail, base, ARROW_RADIUS)).chain(head).collect()
 }
 
 fn make_pipeline(
@@ -389,6 +424,7 @@ mod tests {
             bones: vec![(0, 1), (0, 9)],
             floor_height: Some(0.0),
             highlight_joint: Some(1),
+            arrows: Vec::new(),
         }
     }
 
@@ -399,5 +435,26 @@ mod tests {
         assert_eq!(opaque[0].color, palette::HIGHLIGHT.to_array());
         assert_eq!(ghost.len(), 3, "bone to missing joint dropped; two joints kept");
         assert_eq!(ghost[2].color, palette::GHOST_HIGHLIGHT.to_array());
+    }
+
+    #[test]
+    fn arrows_are_drawn_with_the_ghost_as_a_shaft_and_a_narrowing_head() {
+        let tip = Vec3::new(0.0, 0.8, 0.0);
+        let parts = arrow_parts(Vec3::ZERO, tip);
+        assert_eq!(parts.len(), 4);
+        assert_eq!(parts[0].0, Vec3::ZERO);
+        assert!(parts[3].1.distance(tip) < 1e-6);
+        assert!((parts[0].1.y - (0.8 - ARROW_HEAD)).abs() < 1e-6, "head at most {ARROW_HEAD} m");
+        assert!(parts[1].2 > parts[2].2 && parts[2].2 > parts[3].2);
+        assert!(arrow_parts(tip, tip).is_empty());
+        // A short arrow's head is no wider than the shaft is thick.
+        let short = arrow_parts(Vec3::ZERO, Vec3::new(0.05, 0.0, 0.0));
+        assert!(short[1].2 <= ARROW_RADIUS + 1e-6, "{}", short[1].2);
+
+        let mut f = frame();
+        f.arrows = vec![crate::forces::Arrow { kind: ForceKind::Ground, tail: Vec3::ZERO, tip }];
+        let (opaque, ghost) = build_instances(&f);
+        assert_eq!((opaque.len(), ghost.len()), (1, 3 + 4));
+        assert_eq!(ghost[3].color, palette::GROUND.to_array());
     }
 }

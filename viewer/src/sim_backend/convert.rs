@@ -1,10 +1,11 @@
 //! A simulator run turned into the viewer's [`Playback`]: ghost, bodies and errors per frame,
 //! in the Y-up metre render space.
 
-use glam::DVec3;
-use mocapsim_sim::{BodyPose, PreparedCapture, RunOutput};
+use glam::{DVec3, Vec3};
+use mocapsim_sim::{BodyPose, ControllerKind, PreparedCapture, RunOutput};
 
 use super::space::RenderSpace;
+use crate::forces::{FrameForces, RunForces, feet_anchor};
 use crate::playback::{BodyShape, Playback};
 
 /// Builds the playback of `out`, a run of `prepared` recorded with `trace` and `poses`.
@@ -58,6 +59,7 @@ pub fn playback_from_run(prepared: &PreparedCapture, out: &RunOutput, space: &Re
         .enumerate()
         .filter_map(|(child, parent)| parent.map(|p| (p, child)))
         .collect();
+    let forces = run_forces(prepared, out, space, &ghost)?;
     let playback = Playback {
         frame_time: prepared.frame_time,
         first_frame,
@@ -69,9 +71,47 @@ pub fn playback_from_run(prepared: &PreparedCapture, out: &RunOutput, space: &Re
         sq_error,
         diverged_at: out.metrics.diverged.then_some(frames - 1),
         floor_height: out.info.ground_plane.map(|g| space.height(g)),
+        forces,
     };
     playback.validate()?;
     Ok(playback)
+}
+
+/// The residual and ground forces of `out` per frame, in render axes (`ghost` is the capture in
+/// render space, for the figure's height); `None` when the run's weight M·g is not positive.
+pub fn run_forces(prepared: &PreparedCapture, out: &RunOutput, space: &RenderSpace, ghost: &[Vec<Vec3>]) -> Result<Option<RunForces>, String> {
+    if out.physics.len() != out.trace.len() {
+        return Err(format!(
+            "the run recorded {} force rows for {} error rows; it must be run with the trace recorded",
+            out.physics.len(),
+            out.trace.len()
+        ));
+    }
+    let weight = (out.info.body_mass * out.info.gravity) as f32;
+    if !(weight.is_finite() && weight > 0.0) {
+        return Ok(None);
+    }
+    let first = ghost.first().map_or(&[][..], Vec::as_slice);
+    let figure_height = first.iter().map(|p| p.y).fold(f32::NEG_INFINITY, f32::max)
+        - first.iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
+    let root = prepared.parent.iter().position(Option::is_none).unwrap_or(0);
+    let floor = out.info.floor.map(|f| space.height(f));
+    // `physics` starts at the second frame, as the simulated positions' second row does.
+    let stepped = out.physics.iter().zip(out.positions.iter().skip(1)).map(|(physics, joints)| {
+        let joints: Vec<Vec3> = joints.iter().map(|&p| space.point(p)).collect();
+        Some(FrameForces {
+            residual: space.direction(physics.external_force),
+            root: *joints.get(root)?,
+            ground: space.direction(physics.ground_force),
+            feet: feet_anchor(&joints, floor)?,
+        })
+    });
+    Ok(Some(RunForces {
+        weight,
+        figure_height,
+        shown_by_default: out.info.controller == ControllerKind::Torque.name(),
+        frames: std::iter::once(None).chain(stepped).collect(),
+    }))
 }
 
 /// One body's collision shape in render space: a sphere when it has no half-bone vector, else

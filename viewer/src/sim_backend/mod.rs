@@ -1,8 +1,9 @@
 //! The real backend: the viewer driving mocapsim's simulator on a BVH capture.
 //!
 //! The capture is read and prepared (forward kinematics of every frame) once and kept; each
-//! simulation runs [`mocapsim_sim::run`] with the trace and the body poses recorded and is
-//! converted to a [`Playback`] in the viewer's Y-up metre space ([`RenderSpace`]). The last run
+//! simulation runs [`mocapsim_sim::run`] with the trace (errors and forces) and the body poses
+//! recorded and is converted to a [`Playback`] in the viewer's Y-up metre space
+//! ([`RenderSpace`]), forces included. The last run
 //! is kept too, so exporting its metrics or motion (BVH, by [`simulated_bvh`]) does not
 //! simulate it again.
 
@@ -19,10 +20,11 @@ use mocapsim_sim::{MetricsDoc, PreparedCapture, Record, RunOutput, Scenario, Sim
 
 use crate::backend::{Backend, CaptureInfo};
 use crate::playback::Playback;
-pub use convert::{body_shape, playback_from_run};
+pub use convert::{body_shape, playback_from_run, run_forces};
 pub use space::RenderSpace;
 
-/// What the run records: the per-joint errors and body poses the viewer draws.
+/// What the run records: the per-joint errors and body poses the viewer draws, and (with the
+/// trace) the per-frame forces of the force arrows and plot.
 pub const RECORD: Record = Record { trace: true, poses: true, momenta: false };
 
 /// Where the capture comes from and how to read it. Options left `None` follow the

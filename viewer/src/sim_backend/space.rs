@@ -38,6 +38,11 @@ impl RenderSpace {
         (self.rotation * p * self.scale).as_vec3()
     }
 
+    /// A vector in file axes (a force), turned into render axes without scaling.
+    pub fn direction(&self, v: DVec3) -> Vec3 {
+        (self.rotation * v).as_vec3()
+    }
+
     /// A height along the capture's up axis (file units), as render-space Y.
     pub fn height(&self, h: f64) -> f32 {
         (h * self.scale) as f32
@@ -80,6 +85,8 @@ mod tests {
         // A height along Z is the point's render Y.
         let p = DVec3::new(0.3, -0.2, 1.7);
         assert!((s.point(p).y - s.height(p.dot(s.up()))).abs() < 1e-6);
+        // Directions turn like points but keep their length.
+        assert!(close(s.direction(DVec3::new(0.0, 0.0, 700.0)), Vec3::new(0.0, 700.0, 0.0)));
     }
 
     #[test]

@@ -140,6 +140,7 @@ impl ChainBackend {
             sq_error,
             diverged_at: (kf > DIVERGE_KF).then_some(self.frames / 2),
             floor_height: Some(0.0),
+            forces: None,
         }
     }
 }
