@@ -24,6 +24,9 @@ use glam::DVec3;
 /// Weight of the contact forces' size in the objective, relative to the residual's.
 pub const CONTACT_REGULARISATION: f64 = 1e-4;
 
+/// The conic solver's gap and feasibility tolerances (the problem is scaled to the weight).
+pub const SOLVER_TOLERANCE: f64 = 1e-6;
+
 /// A point where a body touches the ground.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactPoint {
@@ -145,7 +148,16 @@ pub fn split_wrench(problem: &SplitProblem, contacts: &[ContactPoint]) -> Wrench
     }
     let mut cones: Vec<SupportedConeT<f64>> = vec![SupportedConeT::ZeroConeT(6)];
     cones.extend((0..k).map(|_| SupportedConeT::SecondOrderConeT(3)));
-    let settings = DefaultSettings { verbose: false, max_iter: 60, ..DefaultSettings::default() };
+    // Forces to 1e-6 of the weight are far below what the contacts resolve; the default 1e-8
+    // costs iterations for nothing.
+    let settings = DefaultSettings {
+        verbose: false,
+        max_iter: 60,
+        tol_gap_abs: SOLVER_TOLERANCE,
+        tol_gap_rel: SOLVER_TOLERANCE,
+        tol_feas: SOLVER_TOLERANCE,
+        ..DefaultSettings::default()
+    };
     let Ok(mut solver) = DefaultSolver::new(&csc(n_vars, n_vars, &p), &q, &csc(rows, n_vars, &a), &b, &cones, settings) else {
         return WrenchSplit::all_residual(problem, k);
     };
