@@ -75,8 +75,9 @@ pub struct Metrics {
     pub diverged: bool,
     /// File frame number where divergence was detected.
     pub diverged_at_frame: Option<usize>,
-    /// The first file frame where the root was more than 0.5 m from its target: the figure
-    /// fell, and the run stopped there (`null` when it did not).
+    /// The first file frame where the root was more than 0.5 m from its target (`null` when it
+    /// never was). Under `torque` the figure fell and the run stopped there; `pd` and `paper`
+    /// runs go on (their bodies are held up, so it is a tracking lag).
     #[serde(default)]
     pub fell_at_frame: Option<usize>,
     /// The external force and torque the controller applied ("hand of god"): every body's

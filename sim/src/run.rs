@@ -209,7 +209,9 @@ pub fn run_with_progress(capture: &PreparedCapture, config: &SimConfig, record: 
             out.physics.push(sim.frame_physics().clone());
         }
         keep(&sim, &mut out);
-        if report.fell {
+        // Only a figure that can fall stops there: under `pd` and `paper` a root that far off
+        // is a tracking lag (the paper's law on 01_01), and their runs go on.
+        if report.fell && sim.setup().torque.is_some() {
             break;
         }
     }

@@ -188,3 +188,17 @@ fn torque_limits_cut_and_report() {
     let other = out.metrics.joints.iter().find(|j| j.name == "RightUpLeg").unwrap();
     assert_eq!(other.torque_limited_frames, 0);
 }
+
+#[test]
+fn a_fall_stops_only_a_torque_run() {
+    let capture = fixture("141_02");
+    // The paper's law with a tiny gain lags far behind the capture: reported, not stopped.
+    let lagging = SimConfig { controller: ControllerKind::Paper, kf: Some(2.0), ..SimConfig::default() };
+    let m = run(&capture, &lagging, Record::default()).unwrap().metrics;
+    assert!(m.fell_at_frame.is_some(), "the root should be more than 0.5 m off");
+    assert_eq!(m.frames, 111, "a paper run goes on to the end");
+    // A torque run without residual on a run capture falls and stops there.
+    let m = run(&capture, &torque(false), Record::default()).unwrap().metrics;
+    let fell = m.fell_at_frame.expect("141_02 falls without a residual");
+    assert_eq!(m.frames, fell - 1, "measured frames 2..=fell");
+}

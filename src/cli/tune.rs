@@ -157,6 +157,7 @@ fn write_log(path: &Path, outcomes: &[(Method, &TuneOutcome)], overwrite: Overwr
                 let (status, file, frame) = match &e.failure {
                     None => ("ok", String::new(), String::new()),
                     Some(Failure::Diverged { file, frame }) => ("diverged", file.to_string(), frame.to_string()),
+                    Some(Failure::Fell { file, frame }) => ("fell", file.to_string(), frame.to_string()),
                     Some(Failure::Invalid { .. }) => ("invalid", String::new(), String::new()),
                 };
                 let err = e.mean_sq_err.map(exact).unwrap_or_default();

@@ -25,6 +25,14 @@ pub enum Failure {
         /// File frame number.
         frame: usize,
     },
+    /// The figure fell in this capture at this file frame (`torque` controller only; the run
+    /// stopped there, so its error covers fewer frames and must not compete).
+    Fell {
+        /// Capture index (in the order given).
+        file: usize,
+        /// File frame number.
+        frame: usize,
+    },
     /// The parameters are not valid (for instance a Kf that walked below zero).
     Invalid {
         /// Why.
@@ -99,6 +107,11 @@ impl<'a> Objective<'a> {
                 }
                 Ok(out) if out.metrics.diverged => {
                     e.failure = Some(Failure::Diverged { file, frame: out.metrics.diverged_at_frame.unwrap_or(0) });
+                    e.per_file.clear();
+                    return e;
+                }
+                Ok(out) if out.metrics.fell_at_frame.is_some() && config.controller == mocapsim_sim::ControllerKind::Torque => {
+                    e.failure = Some(Failure::Fell { file, frame: out.metrics.fell_at_frame.unwrap_or(0) });
                     e.per_file.clear();
                     return e;
                 }
