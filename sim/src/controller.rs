@@ -111,6 +111,11 @@ pub fn rotation_error(from: Quat, to: Quat) -> Vec3 {
     shortest(to * from.inverse()).to_scaled_axis()
 }
 
+/// The rotation steps into and out of the current frame (see [`rotation_step`]).
+fn rotation_steps(t: StepTargets<'_>, k: u32) -> (Vec3, Vec3) {
+    (rotation_step(t.prev.rotation, t.current.rotation, k), rotation_step(t.current.rotation, t.next.rotation, k))
+}
+
 /// A configured control law.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Controller {
@@ -154,10 +159,8 @@ impl Controller {
     /// leaves the orientation feedback to its link motors), and the target angular velocity
     /// over the step.
     pub fn angular_feed_forward(&self, t: StepTargets<'_>, k: u32) -> (Vec3, Vec3) {
-        let h = self.h;
-        let back = rotation_step(t.prev.rotation, t.current.rotation, k);
-        let ahead = rotation_step(t.current.rotation, t.next.rotation, k);
-        ((ahead - back) / (h * h), ahead / h)
+        let (back, ahead) = rotation_steps(t, k);
+        ((ahead - back) / (self.h * self.h), ahead / self.h)
     }
 
     /// Angular acceleration to command for the step in `k` substeps (multiply by the world
@@ -167,8 +170,7 @@ impl Controller {
             ControllerKind::Paper => Vec3::ZERO,
             ControllerKind::Pd | ControllerKind::Torque => {
                 let h = self.h;
-                let back = rotation_step(t.prev.rotation, t.current.rotation, k);
-                let ahead = rotation_step(t.current.rotation, t.next.rotation, k);
+                let (back, ahead) = rotation_steps(t, k);
                 let alpha_ff = (ahead - back) / (h * h);
                 let w_c = (ahead + back) / (2.0 * h);
                 let w_ref = w_c - h / (2 * k) as f32 * alpha_ff;

@@ -242,15 +242,15 @@ impl RunSetup {
         let figure_height = units.height_units.max(f64::MIN_POSITIVE) * scale;
         let body_radius = BODY_RADIUS_FRACTION * figure_height;
         let ground = if config.ground {
+            let lowest = || FloorPlane::level(up, lowest_in(capture, up, frames.clone()), FloorFit::Lowest);
             let floor = match config.floor {
                 Some(f) => {
                     check_finite("floor", f)?;
                     FloorPlane::level(up, f, FloorFit::Lowest)
                 }
                 None => match config.floor_fit() {
-                    FloorFit::Lowest => FloorPlane::level(up, lowest_in(capture, up, frames.clone()), FloorFit::Lowest),
-                    FloorFit::Stance => fit_stance(capture, up, frames.clone(), metres_per_unit)
-                        .unwrap_or_else(|| FloorPlane::level(up, lowest_in(capture, up, frames.clone()), FloorFit::Lowest)),
+                    FloorFit::Lowest => lowest(),
+                    FloorFit::Stance => fit_stance(capture, up, frames.clone(), metres_per_unit).unwrap_or_else(lowest),
                 },
             };
             let height = (floor.offset - floor.normal.dot(origin)) * scale - body_radius;
@@ -268,7 +268,7 @@ impl RunSetup {
         let torque = (config.controller == ControllerKind::Torque).then(|| TorqueSetup {
             residual: config.residual,
             body_mass: config.body_mass,
-            max_torque: max_torque.clone(),
+            max_torque,
             smoothing: config.target_smoothing(),
         });
         Ok(RunSetup {

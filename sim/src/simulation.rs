@@ -381,6 +381,9 @@ impl Simulation {
     fn torque_controls(&mut self, k: u32) -> Vec<(Vec3, Vec3)> {
         let Some(law) = self.torque.as_ref() else { return Vec::new() };
         let gravity = -self.setup.space.up_vector() * self.setup.gravity as f32;
+        let targets = |i: usize| StepTargets { prev: &self.prev[i], current: &self.current[i], next: &self.next[i] };
+        // Each body's feed-forward angular acceleration and target angular velocity, once.
+        let feed_forward: Vec<(Vec3, Vec3)> = (0..self.plan.bodies.len()).map(|i| self.controller.angular_feed_forward(targets(i), k)).collect();
         let needs: Vec<BodyNeed> = self
             .plan
             .bodies
@@ -393,14 +396,14 @@ impl Simulation {
                     // A limp body needs what holds it against gravity; its link applies no torque.
                     return BodyNeed { com: state.com.as_dvec3(), force: (-mass * gravity).as_dvec3(), torque: DVec3::ZERO };
                 }
-                let t = StepTargets { prev: &self.prev[i], current: &self.current[i], next: &self.next[i] };
+                let t = targets(i);
                 let force = self.controller.force(mass, &state, t, k);
                 // A link's motor carries the orientation feedback; a root has none, so its
                 // own law turns it.
                 let alpha = if self.plan.root_body() == Some(i) || body.base.is_none() {
                     self.controller.angular_acceleration(&state, t, k)
                 } else {
-                    self.controller.angular_feed_forward(t, k).0
+                    feed_forward[i].0
                 };
                 let w = state.angular_velocity;
                 let torque = self.world.inertia_times(i, alpha) + w.cross(self.world.inertia_times(i, w));
@@ -417,8 +420,7 @@ impl Simulation {
         for (l, link) in self.plan.links.iter().enumerate() {
             let (p, c) = (link.parent, link.child);
             let relative = (self.next[p].rotation.inverse() * self.next[c].rotation).normalize();
-            let step = |i: usize| self.controller.angular_feed_forward(StepTargets { prev: &self.prev[i], current: &self.current[i], next: &self.next[i] }, k).1;
-            self.world.set_link_target(l, relative, step(c) - step(p));
+            self.world.set_link_target(l, relative, feed_forward[c].1 - feed_forward[p].1);
         }
         let target_pose = |t: &[BodyTarget], i: usize| {
             let q = t[i].rotation.as_dquat();

@@ -49,8 +49,6 @@ pub struct TorqueStep {
     pub link_torques: Vec<DVec3>,
     /// Whether each link's torque was cut to its limit.
     pub limited: Vec<bool>,
-    /// Total force the planned contacts carry.
-    pub planned_contact: DVec3,
 }
 
 /// The ground as the contact search sees it (simulation units).
@@ -175,6 +173,6 @@ impl TorqueLaw {
                 controls[body].1 += t;
             }
         }
-        TorqueStep { controls, link_torques: pass.link_torques, limited: pass.limited, planned_contact: split.contact_forces.iter().sum() }
+        TorqueStep { controls, link_torques: pass.link_torques, limited: pass.limited }
     }
 }
