@@ -143,7 +143,7 @@ fn a_walk_is_carried_by_the_ground_with_a_small_residual() {
     let m = &out.metrics;
     assert_eq!(m.fell_at_frame, None);
     // The goals with margin: ≤ 25 mm mean error, ≤ 5 % of the weight as residual
-    // (measured 5.6 mm and 5.4 %; the bounds leave room for solver changes, not for a puppet,
+    // (measured 5.0 mm and 5.2 %; the bounds leave room for solver changes, not for a puppet,
     // which needs 100 %).
     assert!(m.mpjpe_mm < 25.0, "mean error {} mm", m.mpjpe_mm);
     assert!(m.external_wrench.force_mean_pct_weight < 10.0, "residual {} % of weight", m.external_wrench.force_mean_pct_weight);
@@ -168,8 +168,8 @@ fn the_floor_is_fitted_through_the_stance_feet_and_the_capture_stands_on_it() {
     assert_eq!(out.info.floor_fit, Some("stance"));
     let p = out.metrics.plausibility.as_ref().unwrap();
     assert!(p.capture.penetration_mm < 2.0 && p.capture.float_mm < 10.0, "{p:?}");
-    // The ground holds the feet: under a millimetre deep (measured 0.8 mm; 7 mm with Rapier's
-    // default contact spring). They skate more than the capture's (measured 4.2 vs 1.0 mm per
+    // The ground holds the feet: about a millimetre deep (measured 1.1 mm; 7 mm with Rapier's
+    // default contact spring). They skate more than the capture's (measured 4.7 vs 1.0 mm per
     // frame); the bound catches a foot that slides freely (tens of mm per frame).
     assert!(p.sim.penetration_mm < 1.5, "{p:?}");
     assert!(p.sim.skate_mm < 8.0 * p.capture.skate_mm.max(0.5), "{p:?}");
