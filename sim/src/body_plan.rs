@@ -19,7 +19,7 @@
 //! their meaning.
 
 use crate::anthropometry::{segment_masses, Segment};
-use crate::config::{BodyModel, ControllerKind};
+use crate::config::{BodyModel, ControllerKind, DEFAULT_SEGMENT_MASS};
 use crate::prepared::PreparedCapture;
 use crate::setup::{ConfigError, RunSetup};
 use glam::Vec3;
@@ -208,7 +208,7 @@ impl BodyPlan {
                 joint: j,
                 base,
                 shape,
-                shape_mass: mass.unwrap_or(1.0),
+                shape_mass: mass.unwrap_or(DEFAULT_SEGMENT_MASS),
                 extra_mass: 0.0,
                 controlled: setup.joints[j].controlled,
                 ground_contact,

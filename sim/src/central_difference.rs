@@ -4,6 +4,17 @@
 /// The smallest and largest stencil sizes the paper uses.
 pub const ORDERS: std::ops::RangeInclusive<usize> = 3..=19;
 
+/// Whether `points` is a stencil size ∇(n) takes: odd and in [`ORDERS`]. The one place this
+/// rule is written; configurations, the tuner and the viewer all ask here.
+pub fn is_valid_order(points: usize) -> bool {
+    ORDERS.contains(&points) && !points.is_multiple_of(2)
+}
+
+/// Every valid order, smallest first (3, 5, …, 19).
+pub fn valid_orders() -> impl Iterator<Item = usize> {
+    ORDERS.filter(|&n| is_valid_order(n))
+}
+
 /// An `n`-point central difference for the first derivative, `n` odd.
 ///
 /// Near the ends of a signal the stencil shrinks to the widest centred one that fits, and the
@@ -26,9 +37,9 @@ pub struct CentralDifference {
 }
 
 impl CentralDifference {
-    /// The `points`-point stencil; `None` unless `points` is odd and in `3..=19`.
+    /// The `points`-point stencil; `None` unless [`is_valid_order`] accepts `points`.
     pub fn new(points: usize) -> Option<Self> {
-        if !ORDERS.contains(&points) || points % 2 == 0 {
+        if !is_valid_order(points) {
             return None;
         }
         let half = points / 2;
@@ -98,6 +109,14 @@ mod tests {
         assert!(CentralDifference::new(4).is_none());
         assert!(CentralDifference::new(1).is_none());
         assert!(CentralDifference::new(21).is_none());
+    }
+
+    #[test]
+    fn valid_orders_are_the_odd_ones_from_3_to_19() {
+        assert_eq!(valid_orders().collect::<Vec<_>>(), vec![3, 5, 7, 9, 11, 13, 15, 17, 19]);
+        for n in [0, 1, 2, 4, 18, 20, 21] {
+            assert!(!is_valid_order(n), "{n}");
+        }
     }
 
     #[test]

@@ -195,10 +195,10 @@ impl Default for SimConfig {
             order: None,
             kp: None,
             unit_scale: None,
-            gravity: 9.81,
+            gravity: DEFAULT_GRAVITY,
             up: None,
             ground: true,
-            friction: 1.0,
+            friction: DEFAULT_FRICTION,
             floor: None,
             frames: None,
             substeps: None,
@@ -247,9 +247,28 @@ impl ControlParams {
             (ControllerKind::Paper, BodyModel::Constrained) => (24.1933, 3),
             (ControllerKind::Pd | ControllerKind::Torque, _) => (PD_DEFAULT_KF.min(PD_MAX_KF_PER_FPS / frame_time), 3),
         };
-        ControlParams { controller, kf, kvc: 1.0, order, kp: kf * kf / 4.0 }
+        ControlParams { controller, kf, kvc: DEFAULT_KVC, order, kp: critical_kp(kf) }
     }
 }
+
+/// The position gain that damps the `pd` loop critically for a velocity gain `kf`:
+/// `Kp = Kf²/4`, the default wherever `kp` is not given (runs, the tuner's `tuned.json`).
+pub fn critical_kp(kf: f64) -> f64 {
+    kf * kf / 4.0
+}
+
+/// Gravity's default magnitude (m/s²).
+pub const DEFAULT_GRAVITY: f64 = 9.81;
+
+/// The ground's default friction coefficient.
+pub const DEFAULT_FRICTION: f64 = 1.0;
+
+/// The default symmetric velocity scale `Kvc` (the capture's own velocities).
+pub const DEFAULT_KVC: f64 = 1.0;
+
+/// The mass of a body that [`SimConfig::masses`] does not name (`pd` and `paper`; `torque`
+/// splits [`SimConfig::body_mass`] instead).
+pub const DEFAULT_SEGMENT_MASS: f64 = 1.0;
 
 /// The `pd` controller's default velocity gain (1/s).
 pub const PD_DEFAULT_KF: f64 = 60.0;
@@ -276,7 +295,7 @@ impl SimConfig {
             kf,
             kvc: self.kvc.unwrap_or(d.kvc),
             order: self.order.unwrap_or(d.order),
-            kp: self.kp.unwrap_or(kf * kf / 4.0),
+            kp: self.kp.unwrap_or(critical_kp(kf)),
         }
     }
 

@@ -1,14 +1,15 @@
 //! Whole-capture runs: velocities from the chosen ∇(n), a [`Simulation`] stepped over every
 //! frame, and what the caller asked to record.
 
-use crate::config::SimConfig;
+use crate::config::{BodyModel, ControllerKind, SimConfig};
 use crate::metrics::Metrics;
 use crate::prepared::PreparedCapture;
-use crate::setup::{ConfigError, RunSetup};
+use crate::setup::{ConfigError, LengthUnit, RunSetup, Substeps};
 use crate::simulation::{BodyPose, FramePhysics, JointFrame, Simulation};
 use crate::smoothing::SmoothedMotion;
 use glam::{DVec3, Vec3};
-use serde::Serialize;
+use mocapsim_bvh::UpAxis;
+use serde::{Serialize, Serializer};
 
 /// What to record besides the metrics.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -24,10 +25,10 @@ pub struct Record {
 /// Facts about a run, reported beside its metrics.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RunInfo {
-    /// Body model name.
-    pub model: &'static str,
-    /// Controller name.
-    pub controller: &'static str,
+    /// The body model.
+    pub model: BodyModel,
+    /// The control law.
+    pub controller: ControllerKind,
     /// Velocity gain.
     pub kf: f64,
     /// Velocity scale.
@@ -40,8 +41,13 @@ pub struct RunInfo {
     pub unit_scale: f64,
     /// Real metres per BVH unit (for millimetre figures).
     pub metres_per_unit: f64,
-    /// Up axis.
-    pub up: String,
+    /// The simulation's length unit (not in the JSON, which has always left it to
+    /// `unit_scale` and `metres_per_unit`).
+    #[serde(skip)]
+    pub length_unit: LengthUnit,
+    /// Up axis, written `+Y`, `-Z`, ….
+    #[serde(serialize_with = "up_label")]
+    pub up: UpAxis,
     /// Gravity, simulation units/s².
     pub gravity: f64,
     /// Floor height along up, BVH units (`null` with the ground off).
@@ -63,7 +69,7 @@ pub struct RunInfo {
     /// Seconds per frame.
     pub frame_time: f64,
     /// Physics substeps per frame: a number, or `adaptive`.
-    pub substeps: String,
+    pub substeps: Substeps,
     /// Mean physics substeps per simulated frame.
     pub mean_substeps: f64,
     /// How the floor was found: `lowest`, `stance`, or `given` (`null` with the ground off).
@@ -226,15 +232,16 @@ fn run_info(capture: &PreparedCapture, setup: &RunSetup, sim: &Simulation) -> Ru
     let up = setup.space.up.vector();
     let floor = setup.ground.map(|g| g.floor_units);
     RunInfo {
-        model: setup.model.name(),
-        controller: setup.params.controller.name(),
+        model: setup.model,
+        controller: setup.params.controller,
         kf: setup.params.kf,
         kvc: setup.params.kvc,
         order: setup.params.order,
         kp: setup.params.kp,
         unit_scale: setup.space.scale,
         metres_per_unit: setup.metres_per_unit,
-        up: setup.space.up.label(),
+        length_unit: setup.length_unit,
+        up: setup.space.up,
         gravity: setup.gravity,
         floor,
         ground_plane: setup.ground.map(|g| f64::from(g.height) / setup.space.scale + setup.space.origin.dot(up)),
@@ -245,10 +252,7 @@ fn run_info(capture: &PreparedCapture, setup: &RunSetup, sim: &Simulation) -> Ru
         merged_joints: (0..capture.joint_count()).filter(|&j| plan.body_of_joint[j].is_none()).map(|j| capture.names[j].clone()).collect(),
         frame_range: [capture.first_frame + setup.frames.start, capture.first_frame + setup.frames.end - 1],
         frame_time: capture.frame_time,
-        substeps: match setup.substeps {
-            crate::setup::Substeps::Adaptive => "adaptive".to_string(),
-            crate::setup::Substeps::Fixed(k) => k.to_string(),
-        },
+        substeps: setup.substeps,
         mean_substeps: 0.0,
         floor_fit: setup.ground.map(|g| if g.given { "given" } else { g.floor.fit.name() }),
         floor_tilt_deg: setup.ground.map(|g| g.floor.tilt_degrees(setup.space.up)),
@@ -257,4 +261,10 @@ fn run_info(capture: &PreparedCapture, setup: &RunSetup, sim: &Simulation) -> Ru
         residual: setup.torque.as_ref().map(|t| t.residual),
         target_smoothing: setup.torque.as_ref().map(|t| t.smoothing),
     }
+}
+
+/// The up axis as the metrics JSON has always written it: `+Y`, `-Z`, … (capitals, unlike
+/// the lowercase that scenario files take).
+fn up_label<S: Serializer>(up: &UpAxis, serializer: S) -> Result<S::Ok, S::Error> {
+    serializer.serialize_str(&up.label())
 }

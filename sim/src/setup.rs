@@ -1,18 +1,23 @@
 //! Validation: a [`SimConfig`] checked against a capture and turned into index-based settings.
-//! Every error names the configuration key at fault.
+//! Every error names the configuration key at fault. The checks that need no capture are
+//! [`SimConfig::validate`]'s; this module adds those that do (joint names, frame ranges).
 
 use crate::config::{BodyModel, ControlParams, ControllerKind, FloorFit, SimConfig};
 use crate::floor::{fit_stance, FloorPlane};
-use crate::central_difference::{CentralDifference, ORDERS};
+use crate::central_difference::CentralDifference;
 use crate::prepared::PreparedCapture;
 use crate::space::SimSpace;
+use crate::validate::{check_kf, SettingError};
 use glam::DVec3;
 use mocapsim_bvh::UpAxis;
 use std::ops::{Range, RangeInclusive};
 
-/// A configuration value that does not fit the capture.
+/// A configuration value that is wrong, or does not fit the capture.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ConfigError {
+    /// A setting that is wrong whatever the capture ([`SimConfig::validate`]).
+    #[error(transparent)]
+    Setting(#[from] SettingError),
     /// A joint name that the capture does not have.
     #[error("{key}: unknown joint `{name}`; valid joint names: {valid}")]
     UnknownJoint {
@@ -115,6 +120,8 @@ pub struct RunSetup {
     pub scales: Vec<ScaleSetup>,
     /// Real metres per BVH unit, for millimetre figures.
     pub metres_per_unit: f64,
+    /// The simulation's length unit.
+    pub length_unit: LengthUnit,
     /// Capsule and sphere radius, simulation units.
     pub body_radius: f64,
     /// The figure's height, simulation units.
@@ -129,51 +136,12 @@ pub const BODY_RADIUS_FRACTION: f64 = 0.0175;
 impl RunSetup {
     /// Checks `config` against `capture`.
     pub fn new(config: &SimConfig, capture: &PreparedCapture) -> Result<RunSetup, ConfigError> {
+        config.validate()?;
         let params = config.control_params(capture.frame_time);
-        if config.controller == ControllerKind::Torque && config.model != BodyModel::Constrained {
-            return Err(invalid(
-                "controller",
-                format!(
-                    "`torque` needs the constrained model (got `{}`): joint torques act between linked bodies, and only the constrained model links them",
-                    config.model.name()
-                ),
-            ));
-        }
-        check_positive("body_mass", config.body_mass)?;
-        if let Some(t) = config.torque_limit {
-            check_positive("torque_limit", t)?;
-        }
-        if let Some(s) = config.target_smoothing {
-            check_finite("target_smoothing", s)?;
-            if s < 0.0 {
-                return Err(invalid("target_smoothing", format!("must not be negative, got {s}")));
-            }
-        }
-        check_positive("kf", params.kf)?;
-        check_finite("kvc", params.kvc)?;
-        check_finite("kp", params.kp)?;
-        if params.kp < 0.0 {
-            return Err(invalid("kp", format!("must not be negative, got {}", params.kp)));
-        }
-        let difference = CentralDifference::new(params.order).ok_or_else(|| {
-            invalid("order", format!("must be odd and from {} to {}, got {}", ORDERS.start(), ORDERS.end(), params.order))
-        })?;
-        if let Some(s) = config.unit_scale {
-            check_positive("unit_scale", s)?;
-        }
-        check_finite("gravity", config.gravity)?;
-        if config.gravity < 0.0 {
-            return Err(invalid("gravity", "is a magnitude along the down direction; give it as a positive number (0 turns gravity off)"));
-        }
-        check_finite("friction", config.friction)?;
-        if config.friction < 0.0 {
-            return Err(invalid("friction", "must not be negative"));
-        }
-        let substeps = match config.substeps {
-            None => Substeps::Adaptive,
-            Some(k) if (1..=MAX_SUBSTEPS).contains(&k) => Substeps::Fixed(k),
-            Some(k) => return Err(invalid("substeps", format!("must be from 1 to {MAX_SUBSTEPS}, got {k}"))),
-        };
+        // The default Kf follows the frame time (0 for an infinite one).
+        check_kf(params.kf)?;
+        let difference = CentralDifference::new(params.order).ok_or(SettingError::Order(params.order))?;
+        let substeps = config.substeps.map_or(Substeps::Adaptive, Substeps::Fixed);
         let file_frames = capture.file_frames();
         if file_frames.len() < 2 {
             return Err(invalid("frames", format!("the capture has {} motion frames; a simulation needs at least 2", file_frames.len())));
@@ -202,22 +170,15 @@ impl RunSetup {
             joints[lookup(format!("locked[{i}]"), n)?].locked = true;
         }
         for (n, &m) in &config.masses {
-            let key = format!("masses.{n}");
-            let j = lookup(key.clone(), n)?;
-            check_positive(&key, m)?;
-            joints[j].mass = Some(m);
+            joints[lookup(format!("masses.{n}"), n)?].mass = Some(m);
         }
         let mut max_torque = vec![config.torque_limit; names.len()];
         for (n, &t) in &config.max_torque {
-            let key = format!("max_torque.{n}");
-            let j = lookup(key.clone(), n)?;
-            check_positive(&key, t)?;
-            max_torque[j] = Some(t);
+            max_torque[lookup(format!("max_torque.{n}"), n)?] = Some(t);
         }
         let mut scales = Vec::new();
         for (i, s) in config.scale.iter().enumerate() {
             let joint = lookup(format!("scale[{i}].joint"), &s.joint)?;
-            check_finite(&format!("scale[{i}].kv"), s.kv)?;
             let range = match s.frames {
                 None => file_frames.start..=last_file,
                 Some([a, b]) => {
@@ -230,10 +191,11 @@ impl RunSetup {
         let up = config.up.unwrap_or(capture.up_guess);
         let units = &capture.units_by_axis[up.axis.index()];
         let scale = config.unit_scale.unwrap_or(units.metres_per_unit);
-        let metres_per_unit = match config.unit_scale {
+        let (length_unit, metres_per_unit) = match config.unit_scale {
             // Simulating "in BVH units" keeps the file's real size for millimetre figures.
-            Some(s) if s != 1.0 || units.metres_per_unit == 1.0 => s,
-            _ => units.metres_per_unit,
+            Some(s) if s == 1.0 && units.metres_per_unit != 1.0 => (LengthUnit::BvhUnit, units.metres_per_unit),
+            Some(s) => (LengthUnit::Metre, s),
+            None => (LengthUnit::Metre, units.metres_per_unit),
         };
         let root0 = capture.positions(frames.start).first().copied().unwrap_or(DVec3::ZERO);
         let u = up.vector();
@@ -244,10 +206,7 @@ impl RunSetup {
         let ground = if config.ground {
             let lowest = || FloorPlane::level(up, lowest_in(capture, up, frames.clone()), FloorFit::Lowest);
             let floor = match config.floor {
-                Some(f) => {
-                    check_finite("floor", f)?;
-                    FloorPlane::level(up, f, FloorFit::Lowest)
-                }
+                Some(f) => FloorPlane::level(up, f, FloorFit::Lowest),
                 None => match config.floor_fit() {
                     FloorFit::Lowest => lowest(),
                     FloorFit::Stance => fit_stance(capture, up, frames.clone(), metres_per_unit).unwrap_or_else(lowest),
@@ -283,6 +242,7 @@ impl RunSetup {
             joints,
             scales,
             metres_per_unit,
+            length_unit,
             body_radius,
             figure_height,
             torque,
@@ -300,13 +260,38 @@ impl RunSetup {
     }
 }
 
-/// How many physics substeps a frame takes.
+/// What one unit of length is inside the simulation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LengthUnit {
+    /// A metre: masses are kg, forces N (`unit_scale` guessed or given as metres per unit).
+    Metre,
+    /// One BVH unit (`unit_scale = 1` on a capture that is not in metres).
+    BvhUnit,
+}
+
+/// How many physics substeps a frame takes. Shown and serialized as `adaptive` or the count
+/// (as text: `"4"`, as the metrics JSON has always written it).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Substeps {
     /// Enough that no target bone turns more than [`SUBSTEP_ROTATION`] per substep.
     Adaptive,
     /// Always this many.
     Fixed(usize),
+}
+
+impl std::fmt::Display for Substeps {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Substeps::Adaptive => f.write_str("adaptive"),
+            Substeps::Fixed(k) => write!(f, "{k}"),
+        }
+    }
+}
+
+impl serde::Serialize for Substeps {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_str(self)
+    }
 }
 
 impl Substeps {
@@ -326,14 +311,6 @@ pub const SUBSTEP_ROTATION: f32 = 0.05;
 
 /// Most substeps a frame may take.
 pub const MAX_SUBSTEPS: usize = 32;
-
-fn check_finite(key: &str, v: f64) -> Result<(), ConfigError> {
-    if v.is_finite() { Ok(()) } else { Err(invalid(key, format!("must be a finite number, got {v}"))) }
-}
-
-fn check_positive(key: &str, v: f64) -> Result<(), ConfigError> {
-    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(invalid(key, format!("must be a positive number, got {v}"))) }
-}
 
 fn check_frame_range(key: &str, a: usize, b: usize, first: usize, last: usize) -> Result<(), ConfigError> {
     if a > b {

@@ -8,7 +8,7 @@ use super::simulate::{simulate_capture, Simulated};
 use super::CliError;
 use mocapsim::output::{write_bytes, write_file, Overwrite};
 use mocapsim::sim::forces::{compare_runs, JointDiff};
-use mocapsim::sim::{Record, Scenario};
+use mocapsim::sim::{LengthUnit, Record, Scenario, SimConfig};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -43,19 +43,28 @@ struct CompareDoc<'a> {
     joints: &'a [JointDiff],
 }
 
-fn simulate(args: &CompareArgs, scenario: &Path) -> Result<Simulated, CliError> {
+/// A scenario's configuration, checked before any capture is read.
+fn scenario_config(scenario: &Path) -> Result<SimConfig, CliError> {
     let config = Scenario::load(scenario).map_err(|e| CliError::BadInput(e.to_string()))?;
-    simulate_capture(&args.capture, &config, Record { momenta: true, ..Record::default() }, &format!("{}: ", scenario.display()))
+    config.validate().map_err(|e| CliError::BadInput(format!("{}: {e}", scenario.display())))?;
+    Ok(config)
+}
+
+fn simulate(args: &CompareArgs, scenario: &Path, config: &SimConfig) -> Result<Simulated, CliError> {
+    simulate_capture(&args.capture, config, Record { momenta: true, ..Record::default() }, &format!("{}: ", scenario.display()))
 }
 
 /// Runs `mocapsim compare`.
 pub fn run_compare(args: CompareArgs) -> Result<(), CliError> {
-    let a = simulate(&args, &args.base)?;
-    let b = simulate(&args, &args.other)?;
+    let configs = [scenario_config(&args.base)?, scenario_config(&args.other)?];
+    let a = simulate(&args, &args.base, &configs[0])?;
+    let b = simulate(&args, &args.other, &configs[1])?;
     let dt = a.prepared.frame_time;
     let diffs = compare_runs(&a.out, &b.out, &a.prepared.names, dt).map_err(CliError::BadInput)?;
-    let metres = a.out.info.unit_scale == a.out.info.metres_per_unit;
-    let (force_unit, torque_unit) = if metres { ("N".to_string(), "N·m".to_string()) } else { ("kg·unit/s²".to_string(), "kg·unit²/s²".to_string()) };
+    let (force_unit, torque_unit) = match a.out.info.length_unit {
+        LengthUnit::Metre => ("N".to_string(), "N·m".to_string()),
+        LengthUnit::BvhUnit => ("kg·unit/s²".to_string(), "kg·unit²/s²".to_string()),
+    };
     let frames = a.out.momenta.len().min(b.out.momenta.len()).saturating_sub(1);
     println!("{} vs {} on {} ({frames} frames; forces in {force_unit}, torques in {torque_unit})", args.base.display(), args.other.display(), args.capture.file.display());
     println!("{:<22} {:>16} {:>16}", "joint", "F̄² diff", "τ̄² diff");

@@ -148,7 +148,7 @@ impl SimArgs {
         [Some(capture), self.scenario.as_deref(), self.params.as_deref()].into_iter().flatten().collect()
     }
 
-    /// The configuration these flags describe.
+    /// The configuration these flags describe, checked by [`SimConfig::validate`].
     pub fn config(&self) -> Result<SimConfig, CliError> {
         let mut config = match &self.scenario {
             Some(path) => Scenario::load(path).map_err(|e| CliError::BadInput(e.to_string()))?,
@@ -191,6 +191,8 @@ impl SimArgs {
         if self.no_ground {
             config.ground = false;
         }
+        // Refused here, before any capture is read, with the message a run would give.
+        config.validate().map_err(|e| CliError::BadInput(format!("{}{e}", self.source())))?;
         Ok(config)
     }
 

@@ -9,7 +9,7 @@ use mocapsim::bvh::{Capture, CaptureOptions};
 use mocapsim::sim::export::simulated_bvh;
 use mocapsim::output::{write_bytes, write_file, Overwrite};
 use mocapsim::plot::{LinePlot, Series};
-use mocapsim::sim::{run, MetricsDoc, PreparedCapture, Record, RunOutput, SimConfig};
+use mocapsim::sim::{run, ControllerKind, MetricsDoc, PreparedCapture, Record, RunOutput, SimConfig};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -71,7 +71,7 @@ pub fn simulate_capture(capture: &CaptureArgs, config: &SimConfig, record: Recor
 fn print_table(out: &RunOutput, file: &Path) {
     let i = &out.info;
     let m = &out.metrics;
-    println!("{}: {} model, {} controller (kf {}, kvc {}, n {}{})", file.display(), i.model, i.controller, exact(i.kf), exact(i.kvc), i.order, if i.controller != "paper" { format!(", kp {}", exact(i.kp)) } else { String::new() });
+    println!("{}: {} model, {} controller (kf {}, kvc {}, n {}{})", file.display(), i.model.name(), i.controller.name(), exact(i.kf), exact(i.kvc), i.order, if i.controller != ControllerKind::Paper { format!(", kp {}", exact(i.kp)) } else { String::new() });
     println!(
         "  {} bodies, {} links ({} fixed); joints without a body of their own: {}",
         i.bodies,
@@ -86,12 +86,12 @@ fn print_table(out: &RunOutput, file: &Path) {
                 "given" => "as given",
                 _ => "lowest joint",
             };
-            format!("floor at {} = {:.4} units under the start ({how}, tilt {:.2}°), ground plane {:.4} units", i.up, f, i.floor_tilt_deg.unwrap_or(0.0), g)
+            format!("floor at {} = {:.4} units under the start ({how}, tilt {:.2}°), ground plane {:.4} units", i.up.label(), f, i.floor_tilt_deg.unwrap_or(0.0), g)
         }
         _ => "no ground".to_string(),
     };
     let gravity_unit = if i.unit_scale == 1.0 { "units/s²" } else { "m/s²" };
-    println!("  {} m per unit, up {}, gravity {} {gravity_unit}, {ground}", exact(i.unit_scale), i.up, exact(i.gravity));
+    println!("  {} m per unit, up {}, gravity {} {gravity_unit}, {ground}", exact(i.unit_scale), i.up.label(), exact(i.gravity));
     println!("  frames {}..={} ({} measured), substeps {} (mean {:.2})", i.frame_range[0], i.frame_range[1], m.frames, i.substeps, i.mean_substeps);
     if let Some(residual) = i.residual {
         println!(
@@ -204,7 +204,7 @@ fn error_plot(out: &RunOutput, prepared: &PreparedCapture, joints: &[String], fi
     }
     let name = file.file_name().map_or_else(|| file.display().to_string(), |n| n.to_string_lossy().into_owned());
     Ok(LinePlot {
-        title: format!("Squared error against frame: {name} ({}, {})", out.info.model, out.info.controller),
+        title: format!("Squared error against frame: {name} ({}, {})", out.info.model.name(), out.info.controller.name()),
         x_label: "frame".into(),
         y_label: "squared error (BVH units²)".into(),
         series,

@@ -9,8 +9,10 @@ use mocapsim::bvh::{Capture, CaptureOptions, FrameCount};
 use mocapsim::output::{write_bytes, write_file, Overwrite};
 use mocapsim::plot::{LinePlot, Series};
 use mocapsim::sim::PreparedCapture;
-use mocapsim::tune::{tune, Control, Evaluation, Failure, Method, TuneConfig, TuneOutcome};
-use serde::Serialize;
+use mocapsim::tune::{
+    tune, tuned_params, Control, Evaluation, Failure, JobFacts, Method, MethodChoice, MethodRun, TuneConfig, TuneConfigError,
+    TuneOutcome, DEFAULT_MAX_ORDER, DEFAULT_POINTS, DEFAULT_RUNS, DEFAULT_SEED, DEFAULT_STEP,
+};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -27,6 +29,16 @@ pub enum MethodArg {
     Both,
 }
 
+impl From<MethodArg> for MethodChoice {
+    fn from(m: MethodArg) -> Self {
+        match m {
+            MethodArg::MonteCarlo => MethodChoice::MonteCarlo,
+            MethodArg::NelderMead => MethodChoice::NelderMead,
+            MethodArg::Both => MethodChoice::Both,
+        }
+    }
+}
+
 /// Arguments of `mocapsim tune`.
 #[derive(Debug, clap::Args)]
 pub struct TuneArgs {
@@ -36,19 +48,19 @@ pub struct TuneArgs {
     #[command(flatten)]
     pub sim: SimArgs,
     /// Points per run (Algorithm 1); for Nelder–Mead, iterations per refined order.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = DEFAULT_POINTS)]
     pub points: usize,
     /// Largest central-difference order; every odd order from 3 is tried.
-    #[arg(long, default_value_t = 19)]
+    #[arg(long, default_value_t = DEFAULT_MAX_ORDER)]
     pub max_order: usize,
     /// Random seed of the walk.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = DEFAULT_SEED)]
     pub seed: u64,
     /// Chained runs, each seeded with the previous run's best.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = DEFAULT_RUNS)]
     pub runs: usize,
     /// Half-width of the random step of Kf and Kvc.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = DEFAULT_STEP)]
     pub step: f64,
     /// Worker threads [default: all cores].
     #[arg(long)]
@@ -74,59 +86,6 @@ pub struct TuneArgs {
     /// Replace existing output files.
     #[arg(long)]
     pub force: bool,
-}
-
-/// One candidate as `tuned.json` lists a run's best.
-#[derive(Serialize)]
-struct CandidateDoc {
-    kf: f64,
-    kvc: f64,
-    order: usize,
-    mean_sq_err: Option<f64>,
-}
-
-/// One method's summary in `tuned.json`.
-#[derive(Serialize)]
-struct MethodDoc {
-    method: &'static str,
-    evaluations: usize,
-    failed: usize,
-    best: Option<CandidateDoc>,
-    run_bests: Vec<Option<CandidateDoc>>,
-    stopped: bool,
-    wall_seconds: f64,
-}
-
-/// The `tuned.json` document: `kf`, `kvc`, `order`, `mean_sq_err`, `evaluations` at the top.
-#[derive(Serialize)]
-struct TunedDoc {
-    kf: f64,
-    kvc: f64,
-    order: usize,
-    mean_sq_err: f64,
-    evaluations: usize,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    kp: Option<f64>,
-    var: f64,
-    controller: &'static str,
-    model: &'static str,
-    files: Vec<String>,
-    per_file_mean_sq_err: Vec<f64>,
-    failed: usize,
-    stopped: bool,
-    seed: u64,
-    points: usize,
-    max_order: usize,
-    runs: usize,
-    step: f64,
-    threads: usize,
-    wall_seconds: f64,
-    simulations_per_second: f64,
-    methods: Vec<MethodDoc>,
-}
-
-fn candidate(e: &Evaluation) -> CandidateDoc {
-    CandidateDoc { kf: e.candidate.kf, kvc: e.candidate.kvc, order: e.candidate.order, mean_sq_err: e.mean_sq_err }
 }
 
 fn load_captures(args: &TuneArgs, config: &mocapsim::sim::SimConfig) -> Result<Vec<PreparedCapture>, CliError> {
@@ -197,13 +156,23 @@ pub fn run_tune(args: TuneArgs) -> Result<(), CliError> {
         return Err(CliError::BadInput("--order: tune searches the order itself; use --max-order".into()));
     }
     let base = args.sim.config()?;
-    let captures = load_captures(&args, &base)?;
-    let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let methods: Vec<Method> = match args.method {
-        MethodArg::MonteCarlo => vec![Method::MonteCarlo],
-        MethodArg::NelderMead => vec![Method::NelderMead],
-        MethodArg::Both => vec![Method::MonteCarlo, Method::NelderMead],
+    let job = TuneConfig {
+        base,
+        seed_kf: args.sim.kf,
+        seed_kvc: args.sim.kvc,
+        points: args.points,
+        max_order: args.max_order,
+        seed: args.seed,
+        runs: args.runs,
+        step: args.step,
+        method: Method::MonteCarlo,
     };
+    job.validate().map_err(|e| match e {
+        TuneConfigError::Setting(e) => CliError::BadInput(format!("{}{e}", args.sim.source())),
+        TuneConfigError::Search { .. } => CliError::BadInput(format!("--{e}")),
+    })?;
+    let captures = load_captures(&args, &job.base)?;
+    let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let overwrite = Overwrite::if_forced(args.force);
     if overwrite == Overwrite::Refuse {
         for p in [Some(&args.out), args.log.as_ref(), args.plot.as_ref()].into_iter().flatten() {
@@ -218,26 +187,10 @@ pub fn run_tune(args: TuneArgs) -> Result<(), CliError> {
         // A second Ctrl-C while the best result is being written is ignored; it is quick.
         let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
     }
-    let mut outcomes: Vec<(Method, TuneOutcome, f64)> = Vec::new();
-    for method in methods {
-        let config = TuneConfig {
-            base: base.clone(),
-            seed_kf: args.sim.kf,
-            seed_kvc: args.sim.kvc,
-            points: args.points,
-            max_order: args.max_order,
-            seed: args.seed,
-            runs: args.runs,
-            step: args.step,
-            method,
-        };
-        config.validate().map_err(|e| CliError::BadInput(format!("--{e}")))?;
-        let orders = config.orders().len();
-        let expected = match method {
-            Method::MonteCarlo => config.runs * config.points * orders,
-            Method::NelderMead => config.runs * (orders + 2 * config.points * 2),
-        };
-        let bar = ProgressBar::new(expected as u64);
+    let mut runs: Vec<MethodRun> = Vec::new();
+    for &method in MethodChoice::from(args.method).methods() {
+        let config = TuneConfig { method, ..job.clone() };
+        let bar = ProgressBar::new(config.expected_evaluations() as u64);
         bar.set_style(
             ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} sims, {per_sec}, ETA {eta}, best ē²ρ {msg}")
                 .unwrap_or_else(|_| ProgressStyle::default_bar())
@@ -261,18 +214,13 @@ pub fn run_tune(args: TuneArgs) -> Result<(), CliError> {
         bar.finish_and_clear();
         let seconds = t0.elapsed().as_secs_f64();
         eprintln!("{}: {} simulations in {:.2} s ({:.1}/s) on {threads} thread(s){}", method.name(), outcome.evaluations.len(), seconds, outcome.evaluations.len() as f64 / seconds, if outcome.stopped { ", stopped" } else { "" });
-        outcomes.push((method, outcome, seconds));
+        runs.push(MethodRun { method, outcome, wall_seconds: seconds });
         if stop.load(Ordering::Relaxed) {
             break;
         }
     }
-    let best = outcomes
-        .iter()
-        .filter_map(|(_, o, _)| o.best.as_ref())
-        .fold(None::<&Evaluation>, |b, e| if e.beats(b) { Some(e) } else { b });
-    let evaluations: usize = outcomes.iter().map(|(_, o, _)| o.evaluations.len()).sum();
     let inputs: Vec<&Path> = args.files.iter().map(PathBuf::as_path).chain(args.sim.scenario.as_deref()).chain(args.sim.params.as_deref()).collect();
-    let views: Vec<(Method, &TuneOutcome)> = outcomes.iter().map(|(m, o, _)| (*m, o)).collect();
+    let views: Vec<(Method, &TuneOutcome)> = runs.iter().map(|r| (r.method, &r.outcome)).collect();
     if let Some(path) = &args.log {
         write_log(path, &views, overwrite, &inputs)?;
     }
@@ -281,55 +229,19 @@ pub fn run_tune(args: TuneArgs) -> Result<(), CliError> {
         let png = convergence_plot(&views, &title).to_png(1000, 560).map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
         write_bytes(path, overwrite, &inputs, &png)?;
     }
-    let Some(best) = best else {
-        let failed: usize = outcomes.iter().map(|(_, o, _)| o.failures()).sum();
+    let facts = JobFacts { files: args.files.iter().map(|f| f.display().to_string()).collect(), threads, wall_seconds: started.elapsed().as_secs_f64() };
+    let Some(doc) = tuned_params(&job, &runs, facts) else {
+        let failed: usize = runs.iter().map(|r| r.outcome.failures()).sum();
         return Err(CliError::Failed(format!("every one of the {failed} candidates diverged or was invalid; try a smaller --step or another seed pair (--kf, --kvc)")));
     };
-    let wall = started.elapsed().as_secs_f64();
-    let kp = (base.controller.tracks_pose()).then(|| best.candidate.kf * best.candidate.kf / 4.0).filter(|_| base.kp.is_none()).or(base.kp);
-    let doc = TunedDoc {
-        kf: best.candidate.kf,
-        kvc: best.candidate.kvc,
-        order: best.candidate.order,
-        mean_sq_err: best.mean_sq_err.unwrap_or(f64::NAN),
-        evaluations,
-        kp,
-        var: best.var,
-        controller: base.controller.name(),
-        model: base.model.name(),
-        files: args.files.iter().map(|f| f.display().to_string()).collect(),
-        per_file_mean_sq_err: best.per_file.clone(),
-        failed: outcomes.iter().map(|(_, o, _)| o.failures()).sum(),
-        stopped: outcomes.iter().any(|(_, o, _)| o.stopped),
-        seed: args.seed,
-        points: args.points,
-        max_order: args.max_order,
-        runs: args.runs,
-        step: args.step,
-        threads,
-        wall_seconds: wall,
-        simulations_per_second: evaluations as f64 / outcomes.iter().map(|(_, _, s)| s).sum::<f64>().max(1e-9),
-        methods: outcomes
-            .iter()
-            .map(|(m, o, s)| MethodDoc {
-                method: m.name(),
-                evaluations: o.evaluations.len(),
-                failed: o.failures(),
-                best: o.best.as_ref().map(candidate),
-                run_bests: o.run_bests.iter().map(|b| b.as_ref().map(candidate)).collect(),
-                stopped: o.stopped,
-                wall_seconds: *s,
-            })
-            .collect(),
-    };
-    let text = serde_json::to_string_pretty(&doc).map_err(|e| CliError::Failed(e.to_string()))?;
-    write_bytes(&args.out, overwrite, &inputs, format!("{text}\n").as_bytes())?;
+    let text = doc.to_json().map_err(|e| CliError::Failed(e.to_string()))?;
+    write_bytes(&args.out, overwrite, &inputs, text.as_bytes())?;
     println!(
         "best: kf {} kvc {} order {} → ē²ρ {:.6} BVH units² ({} simulations, {} failed){}",
         exact(doc.kf),
         exact(doc.kvc),
         doc.order,
-        doc.mean_sq_err,
+        doc.mean_sq_err.unwrap_or(f64::NAN),
         doc.evaluations,
         doc.failed,
         if doc.stopped { "; stopped early by Ctrl-C, best so far written" } else { "" }

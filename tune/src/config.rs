@@ -1,6 +1,7 @@
 //! What to tune and how.
 
-use mocapsim_sim::{ControlParams, SimConfig, ORDERS};
+use crate::nelder_mead::REFINED_ORDERS;
+use mocapsim_sim::{is_valid_order, valid_orders, ControlParams, SettingError, SimConfig, ORDERS};
 use serde::{Deserialize, Serialize};
 
 /// The search method.
@@ -23,6 +24,45 @@ impl Method {
         }
     }
 }
+
+/// The methods a tuning job runs: one, or both one after the other (the result is the better).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MethodChoice {
+    /// [`Method::MonteCarlo`] alone.
+    #[default]
+    MonteCarlo,
+    /// [`Method::NelderMead`] alone.
+    NelderMead,
+    /// Monte Carlo, then Nelder–Mead.
+    Both,
+}
+
+impl MethodChoice {
+    /// The methods, in the order they run.
+    pub fn methods(self) -> &'static [Method] {
+        match self {
+            MethodChoice::MonteCarlo => &[Method::MonteCarlo],
+            MethodChoice::NelderMead => &[Method::NelderMead],
+            MethodChoice::Both => &[Method::MonteCarlo, Method::NelderMead],
+        }
+    }
+}
+
+/// Default points per run (Algorithm 1's `points`).
+pub const DEFAULT_POINTS: usize = 100;
+
+/// Default largest central-difference order: every order the paper uses.
+pub const DEFAULT_MAX_ORDER: usize = *ORDERS.end();
+
+/// Default RNG seed.
+pub const DEFAULT_SEED: u64 = 0;
+
+/// Default number of chained runs.
+pub const DEFAULT_RUNS: usize = 1;
+
+/// Default half-width of the random step of Kf and Kvc (the paper's).
+pub const DEFAULT_STEP: f64 = 1.0;
 
 /// A tuning job: the base configuration (model, controller, everything but the tuned
 /// parameters) and the search's settings.
@@ -50,18 +90,34 @@ pub struct TuneConfig {
 
 impl Default for TuneConfig {
     fn default() -> Self {
-        TuneConfig { base: SimConfig::default(), seed_kf: None, seed_kvc: None, points: 100, max_order: 19, seed: 0, runs: 1, step: 1.0, method: Method::MonteCarlo }
+        TuneConfig {
+            base: SimConfig::default(),
+            seed_kf: None,
+            seed_kvc: None,
+            points: DEFAULT_POINTS,
+            max_order: DEFAULT_MAX_ORDER,
+            seed: DEFAULT_SEED,
+            runs: DEFAULT_RUNS,
+            step: DEFAULT_STEP,
+            method: Method::MonteCarlo,
+        }
     }
 }
 
 /// A setting that makes no sense.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("{key}: {message}")]
-pub struct TuneConfigError {
-    /// The setting.
-    pub key: &'static str,
-    /// What is wrong.
-    pub message: String,
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TuneConfigError {
+    /// The base configuration, with the seed pair as its `kf` and `kvc`, is wrong.
+    #[error(transparent)]
+    Setting(#[from] SettingError),
+    /// A setting of the search itself (`points`, `runs`, `max-order`, `step`) is wrong.
+    #[error("{key}: {message}")]
+    Search {
+        /// The setting, named as the `tune` flag.
+        key: &'static str,
+        /// What is wrong.
+        message: String,
+    },
 }
 
 impl TuneConfig {
@@ -74,29 +130,36 @@ impl TuneConfig {
 
     /// The odd orders 3..=max_order.
     pub fn orders(&self) -> Vec<usize> {
-        (*ORDERS.start()..=self.max_order).step_by(2).collect()
+        valid_orders().filter(|&n| n <= self.max_order).collect()
     }
 
-    /// Checks the settings.
+    /// How many candidates the search simulates unless stopped (for a progress bar; for
+    /// Nelder–Mead an estimate of two simplex evaluations per iteration).
+    pub fn expected_evaluations(&self) -> usize {
+        let orders = self.orders().len();
+        match self.method {
+            Method::MonteCarlo => self.runs * self.points * orders,
+            Method::NelderMead => self.runs * (orders + REFINED_ORDERS * self.points * 2),
+        }
+    }
+
+    /// Checks the settings: the base configuration by [`SimConfig::validate`], with the seed
+    /// pair in its `kf` and `kvc` (a seed is the first candidate), then the search's own.
     pub fn validate(&self) -> Result<(), TuneConfigError> {
-        let bad = |key, message: String| Err(TuneConfigError { key, message });
+        let first = SimConfig { kf: self.seed_kf.or(self.base.kf), kvc: self.seed_kvc.or(self.base.kvc), ..self.base.clone() };
+        first.validate()?;
+        let bad = |key, message: String| Err(TuneConfigError::Search { key, message });
         if self.points == 0 {
             return bad("points", "must be at least 1".into());
         }
         if self.runs == 0 {
             return bad("runs", "must be at least 1".into());
         }
-        if self.max_order % 2 == 0 || !ORDERS.contains(&self.max_order) {
-            return bad("max-order", format!("must be odd and from 3 to 19, got {}", self.max_order));
+        if !is_valid_order(self.max_order) {
+            return bad("max-order", format!("must be odd and from {} to {}, got {}", ORDERS.start(), ORDERS.end(), self.max_order));
         }
         if !(self.step.is_finite() && self.step >= 0.0) {
             return bad("step", format!("must be a non-negative number, got {}", self.step));
-        }
-        if let Some(kf) = self.seed_kf.filter(|k| !(k.is_finite() && *k > 0.0)) {
-            return bad("kf", format!("the seed Kf must be positive, got {kf}"));
-        }
-        if let Some(kvc) = self.seed_kvc.filter(|k| !k.is_finite()) {
-            return bad("kvc", format!("the seed Kvc must be finite, got {kvc}"));
         }
         Ok(())
     }

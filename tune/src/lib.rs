@@ -24,12 +24,17 @@ mod monte_carlo;
 mod nelder_mead;
 mod objective;
 mod outcome;
+mod tuned;
 
-pub use config::{Method, TuneConfig, TuneConfigError};
+pub use config::{
+    Method, MethodChoice, TuneConfig, TuneConfigError, DEFAULT_MAX_ORDER, DEFAULT_POINTS, DEFAULT_RUNS, DEFAULT_SEED,
+    DEFAULT_STEP,
+};
 pub use monte_carlo::{best_of, draw_walk, MonteCarloTuner};
 pub use nelder_mead::{NelderMeadTuner, REFINED_ORDERS};
 pub use objective::{Candidate, Evaluation, Failure, Objective};
 pub use outcome::{Control, TuneOutcome};
+pub use tuned::{best_of_runs, tuned_params, JobFacts, MethodRun, TunedCandidate, TunedMethod, TunedParams};
 
 use mocapsim_sim::PreparedCapture;
 

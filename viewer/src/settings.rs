@@ -5,7 +5,7 @@
 //! these functions translate between the two, touching only what the user changed, so a
 //! configuration loaded from a scenario file keeps everything the panel does not show.
 
-use mocapsim_sim::{BodyModel, ControllerKind, KvScale, ORDERS, SimConfig};
+use mocapsim_sim::{BodyModel, ControllerKind, KvScale, SimConfig, config, valid_orders};
 
 /// Body models, in the order the panel lists them.
 pub const MODELS: [BodyModel; 3] = [BodyModel::Independent, BodyModel::Skeleton, BodyModel::Constrained];
@@ -14,14 +14,14 @@ pub const MODELS: [BodyModel; 3] = [BodyModel::Independent, BodyModel::Skeleton,
 pub const CONTROLLERS: [ControllerKind; 3] = [ControllerKind::Pd, ControllerKind::Paper, ControllerKind::Torque];
 
 /// Mass of a body the configuration does not name (see [`SimConfig::masses`]), kg.
-pub const DEFAULT_MASS: f64 = 1.0;
+pub const DEFAULT_MASS: f64 = config::DEFAULT_SEGMENT_MASS;
 
 /// Velocity scale of a joint without a whole-capture [`KvScale`] entry.
 pub const DEFAULT_KV: f64 = 1.0;
 
 /// All allowed central-difference orders, for a picker.
 pub fn allowed_orders() -> impl Iterator<Item = usize> {
-    ORDERS.step_by(2)
+    valid_orders()
 }
 
 /// The whole-capture velocity scale of `joint` (entries limited to frame ranges are not included).
@@ -103,66 +103,17 @@ fn set_listed(list: &mut Vec<String>, joint: &str, listed: bool) {
     }
 }
 
-/// The checks that need no capture, so the panel can flag a bad value before a run is started.
-/// Everything else (joint names, frame ranges…) is checked by the simulator itself.
-pub fn check(config: &SimConfig) -> Result<(), String> {
-    if let Some(order) = config.order
-        && (!ORDERS.contains(&order) || order.is_multiple_of(2))
-    {
-        return Err(format!(
-            "order must be odd and in {}..={}, got {order}",
-            ORDERS.start(),
-            ORDERS.end()
-        ));
-    }
-    for (key, value) in [("kf", config.kf), ("kvc", config.kvc), ("kp", config.kp)] {
-        if let Some(v) = value
-            && !(v.is_finite() && v >= 0.0)
-        {
-            return Err(format!("{key} must be a finite number >= 0, got {v}"));
-        }
-    }
-    for (joint, &m) in &config.masses {
-        if !(m.is_finite() && m > 0.0) {
-            return Err(format!("masses.{joint} must be > 0, got {m}"));
-        }
-    }
-    for s in &config.scale {
-        if !(s.kv.is_finite() && s.kv >= 0.0) {
-            return Err(format!("scale for {}: kv must be a finite number >= 0, got {}", s.joint, s.kv));
-        }
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn order_must_be_odd_and_in_range() {
-        let mut c = SimConfig::default();
-        assert_eq!(check(&c), Ok(()));
-        for bad in [1, 2, 4, 18, 21] {
-            c.order = Some(bad);
-            assert!(check(&c).is_err(), "order {bad} accepted");
-        }
-        c.order = Some(7);
-        assert_eq!(check(&c), Ok(()));
+    fn the_picker_offers_every_valid_order() {
         let allowed: Vec<usize> = allowed_orders().collect();
         assert_eq!(allowed, vec![3, 5, 7, 9, 11, 13, 15, 17, 19]);
-    }
-
-    #[test]
-    fn bad_numbers_are_reported_by_key() {
-        let mut c = SimConfig { kf: Some(f64::NAN), ..SimConfig::default() };
-        assert!(check(&c).unwrap_err().contains("kf"));
-        c.kf = None;
-        set_mass(&mut c, "Hips", 0.0);
-        assert!(check(&c).unwrap_err().contains("masses.Hips"));
-        set_mass(&mut c, "Hips", 2.0);
-        set_kv_scale(&mut c, "Head", -1.0);
-        assert!(check(&c).unwrap_err().contains("Head"));
+        for o in allowed {
+            assert_eq!(SimConfig { order: Some(o), ..SimConfig::default() }.validate(), Ok(()));
+        }
     }
 
     #[test]

@@ -13,7 +13,6 @@ use mocapsim_sim::SimConfig;
 
 use crate::backend::Backend;
 use crate::playback::Playback;
-use crate::settings;
 
 /// Called from worker threads whenever there is something new (e.g. to repaint the UI).
 pub type Notify = Arc<dyn Fn() + Send + Sync>;
@@ -152,7 +151,7 @@ impl Worker {
                 let _ = tx.send(Event::Progress(p.clamp(0.0, 1.0)));
                 notify();
             };
-            let result = match settings::check(&settings) {
+            let result = match settings.validate() {
                 Ok(()) => backend.simulate(&settings, &progress).and_then(|p| {
                     p.validate()
                         .map(|()| p)

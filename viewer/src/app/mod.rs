@@ -16,7 +16,6 @@ use mocapsim_sim::SimConfig;
 use crate::backend::{Backend, CaptureInfo};
 use crate::playback::Playback;
 use crate::render::{render_stills, save_png};
-use crate::settings;
 use crate::worker::{Event, Task, Worker};
 use files::{FileAction, FilePaths};
 use messages::Messages;
@@ -130,7 +129,7 @@ impl ViewerApp {
         let info = backend.capture_info();
         let mut worker = Worker::new(backend, Arc::new(move || ctx.request_repaint()));
         let mut messages = Messages::default();
-        let settings_error = settings::check(&initial).err();
+        let settings_error = initial.validate().err().map(|e| e.to_string());
         match &settings_error {
             None => worker.simulate(initial.clone()),
             Some(e) => messages.error(format!("Initial settings are invalid: {e}")),
@@ -212,13 +211,13 @@ impl ViewerApp {
         if self.settings == self.requested {
             return;
         }
-        match settings::check(&self.settings) {
+        match self.settings.validate() {
             Ok(()) => {
                 self.settings_error = None;
                 self.requested = self.settings.clone();
                 self.worker.simulate(self.settings.clone());
             }
-            Err(e) => self.settings_error = Some(e),
+            Err(e) => self.settings_error = Some(e.to_string()),
         }
     }
 

@@ -109,7 +109,7 @@ pub fn run_forces(prepared: &PreparedCapture, out: &RunOutput, space: &RenderSpa
     Ok(Some(RunForces {
         weight,
         figure_height,
-        shown_by_default: out.info.controller == ControllerKind::Torque.name(),
+        shown_by_default: out.info.controller == ControllerKind::Torque,
         frames: std::iter::once(None).chain(stepped).collect(),
     }))
 }

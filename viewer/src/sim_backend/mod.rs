@@ -13,7 +13,7 @@ mod space;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
-use mocapsim_bvh::{Capture, CaptureOptions, FrameCount, PositionChannels, TPosePolicy, UpAxis, write_bvh};
+use mocapsim_bvh::{Capture, CaptureOptions, FrameCount, PositionChannels, TPosePolicy, write_bvh};
 use mocapsim_output::{Overwrite, write_bytes, write_file};
 use mocapsim_sim::export::simulated_bvh;
 use mocapsim_sim::{MetricsDoc, PreparedCapture, Record, RunOutput, Scenario, SimConfig, run_with_progress};
@@ -148,7 +148,7 @@ impl SimBackend {
     /// [`Self::playback`], reporting the simulation's progress.
     fn playback_with_progress(&self, config: &SimConfig, progress: &dyn Fn(f32)) -> Result<Playback, String> {
         let simulated = self.simulated_with_progress(config, progress)?;
-        let space = render_space(&simulated.loaded.prepared, &simulated.output, config)?;
+        let space = render_space(&simulated.output)?;
         playback_from_run(&simulated.loaded.prepared, &simulated.output, &space)
     }
 
@@ -159,20 +159,13 @@ impl SimBackend {
 }
 
 /// The render space of a run: its up axis and metres per unit.
-pub fn render_space(prepared: &PreparedCapture, out: &RunOutput, config: &SimConfig) -> Result<RenderSpace, String> {
-    let up = out
-        .info
-        .up
-        .parse::<UpAxis>()
-        .ok()
-        .or(config.up)
-        .unwrap_or(prepared.up_guess);
+pub fn render_space(out: &RunOutput) -> Result<RenderSpace, String> {
     let metres = if out.info.metres_per_unit.is_finite() && out.info.metres_per_unit > 0.0 {
         out.info.metres_per_unit
     } else {
         out.info.unit_scale
     };
-    RenderSpace::new(up, metres)
+    RenderSpace::new(out.info.up, metres)
 }
 
 fn poisoned() -> String {
