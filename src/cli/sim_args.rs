@@ -3,6 +3,7 @@
 
 use super::CliError;
 use mocapsim::bvh::UpAxis;
+use mocapsim::sim::config::{DEFAULT_BODY_MASS, DEFAULT_FRICTION, DEFAULT_GRAVITY, DEFAULT_KVC};
 use mocapsim::sim::{BodyModel, ControllerKind, FloorFit, Scenario, SimConfig, TunedParams};
 use std::path::{Path, PathBuf};
 
@@ -73,8 +74,23 @@ fn frame_range(s: &str) -> Result<[usize; 2], String> {
     Ok([n(a)?, n(b)?])
 }
 
+/// Appends `[default: value]` to a flag's help, so `--help` shows the default sim applies (the
+/// flags are `Option`s: unset, the scenario file or sim's default decides).
+fn shows_default(arg: clap::Arg, value: impl std::fmt::Display) -> clap::Arg {
+    let help = arg.get_help().map(ToString::to_string).unwrap_or_default();
+    arg.help(format!("{help} [default: {value}]"))
+}
+
 /// Flags that shape a simulation run.
 #[derive(Debug, Clone, clap::Args)]
+#[command(
+    mut_arg("model", |a| shows_default(a, BodyModel::default().name())),
+    mut_arg("controller", |a| shows_default(a, ControllerKind::default().name())),
+    mut_arg("kvc", |a| shows_default(a, DEFAULT_KVC)),
+    mut_arg("gravity", |a| shows_default(a, DEFAULT_GRAVITY)),
+    mut_arg("friction", |a| shows_default(a, DEFAULT_FRICTION)),
+    mut_arg("body_mass", |a| shows_default(a, DEFAULT_BODY_MASS)),
+)]
 pub struct SimArgs {
     /// A scenario file (TOML) with the run's settings; flags override it.
     #[arg(long, value_name = "S.toml")]
@@ -82,16 +98,16 @@ pub struct SimArgs {
     /// Take kf, kvc and order (and the controller and model) from a tuner result.
     #[arg(long, value_name = "tuned.json")]
     pub params: Option<PathBuf>,
-    /// Body model [default: constrained].
+    /// Body model.
     #[arg(long, value_enum)]
     pub model: Option<ModelArg>,
-    /// Control law [default: pd].
+    /// Control law.
     #[arg(long, value_enum)]
     pub controller: Option<ControllerArg>,
     /// Velocity gain Kf (1/s) [default: the controller's].
     #[arg(long)]
     pub kf: Option<f64>,
-    /// Symmetric velocity scale Kvc [default: 1].
+    /// Symmetric velocity scale Kvc.
     #[arg(long)]
     pub kvc: Option<f64>,
     /// Central-difference points n (odd, 3–19) [default: the controller's].
@@ -103,7 +119,7 @@ pub struct SimArgs {
     /// Metres per BVH unit; 1 simulates in BVH units with g in units/s² [default: guessed].
     #[arg(long)]
     pub unit_scale: Option<f64>,
-    /// Gravity's magnitude (m/s², or units/s² at --unit-scale 1) [default: 9.81].
+    /// Gravity's magnitude (m/s², or units/s² at --unit-scale 1).
     #[arg(long)]
     pub gravity: Option<f64>,
     /// The capture's up axis (y, z, -y, …) [default: guessed].
@@ -112,7 +128,7 @@ pub struct SimArgs {
     /// No ground plane.
     #[arg(long)]
     pub no_ground: bool,
-    /// Ground friction coefficient [default: 1].
+    /// Ground friction coefficient.
     #[arg(long)]
     pub friction: Option<f64>,
     /// Floor height along up, BVH units [default: the capture's lowest joint].
@@ -130,7 +146,7 @@ pub struct SimArgs {
     /// torque: a residual wrench on the root keeps balance (off: torques, gravity and contact only) [default: on].
     #[arg(long, value_enum)]
     pub residual: Option<Switch>,
-    /// torque: the figure's mass in kg, split by de Leva's segment fractions [default: 70].
+    /// torque: the figure's mass in kg, split by de Leva's segment fractions.
     #[arg(long, value_name = "KG")]
     pub body_mass: Option<f64>,
     /// torque: the largest torque any joint may apply, N·m [default: no limit].
