@@ -69,3 +69,29 @@ fn settings_the_torque_mode_cannot_use_exit_2_and_write_nothing() {
         assert!(!metrics.exists(), "{flags:?} wrote the metrics");
     }
 }
+
+/// `info` shows the floors a run would stand on, and they are the ones `simulate` uses: the
+/// stance fit (the torque controller's default) and the lowest joint (the paper's controllers').
+#[test]
+fn info_shows_the_floors_that_simulate_stands_on() {
+    let file = fixture("12_01.bvh");
+    let o = mocapsim(["info", file.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let info: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let stance = &info["floor"]["stance"];
+    assert_eq!(stance["fit"], "stance", "12_01 has stance points: {stance}");
+    assert!(stance["stance_points"].as_u64().unwrap() >= 10);
+    assert!(stance["tilt_deg"].as_f64().unwrap() > 0.0, "12_01's floor is fitted tilted: {stance}");
+    assert_eq!(info["floor"]["lowest"]["tilt_deg"], 0.0);
+    for (fit, expected) in [("stance", stance), ("lowest", &info["floor"]["lowest"])] {
+        let o = mocapsim(["simulate", file.to_str().unwrap(), "--floor-fit", fit, "--json"]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let run = &serde_json::from_slice::<serde_json::Value>(&o.stdout).unwrap()["run"];
+        assert_eq!(run["floor_normal"], expected["normal"], "--floor-fit {fit}");
+        assert_eq!(run["floor"], expected["height_at_start"], "--floor-fit {fit}");
+        let tilt = run["floor_tilt_deg"].as_f64().unwrap();
+        assert!((tilt - expected["tilt_deg"].as_f64().unwrap()).abs() < 1e-9, "--floor-fit {fit}: {tilt}");
+    }
+    let text = String::from_utf8(mocapsim(["info", file.to_str().unwrap()]).stdout).unwrap();
+    assert!(text.contains("floor stance: at +Y = ") && text.contains("stance points"), "{text}");
+}

@@ -203,6 +203,22 @@ pub fn fit_stance(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>, m
     Some(plane)
 }
 
+/// The height along `up` of the lowest joint over motion frames `frames` (file units).
+pub fn lowest_joint_height(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>) -> f64 {
+    let u = up.vector();
+    frames.flat_map(|k| capture.positions(k).iter().map(move |p| p.dot(u))).fold(f64::INFINITY, f64::min)
+}
+
+/// The floor a run uses when the user gives none: `fit` over motion frames `frames`; a
+/// stance fit with too few stance points falls back to the level floor at the lowest joint.
+pub fn fit_floor(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>, metres_per_unit: f64, fit: FloorFit) -> FloorPlane {
+    let lowest = || FloorPlane::level(up, lowest_joint_height(capture, up, frames.clone()), FloorFit::Lowest);
+    match fit {
+        FloorFit::Lowest => lowest(),
+        FloorFit::Stance => fit_stance(capture, up, frames.clone(), metres_per_unit).unwrap_or_else(lowest),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -2,12 +2,11 @@
 //! Every error names the configuration key at fault.
 
 use crate::config::{BodyModel, ControlParams, ControllerKind, FloorFit, SimConfig};
-use crate::floor::{fit_stance, FloorPlane};
+use crate::floor::{fit_floor, FloorPlane};
 use crate::central_difference::{CentralDifference, ORDERS};
 use crate::prepared::PreparedCapture;
 use crate::space::SimSpace;
 use glam::DVec3;
-use mocapsim_bvh::UpAxis;
 use std::ops::{Range, RangeInclusive};
 
 /// A configuration value that does not fit the capture.
@@ -242,16 +241,12 @@ impl RunSetup {
         let figure_height = units.height_units.max(f64::MIN_POSITIVE) * scale;
         let body_radius = BODY_RADIUS_FRACTION * figure_height;
         let ground = if config.ground {
-            let lowest = || FloorPlane::level(up, lowest_in(capture, up, frames.clone()), FloorFit::Lowest);
             let floor = match config.floor {
                 Some(f) => {
                     check_finite("floor", f)?;
                     FloorPlane::level(up, f, FloorFit::Lowest)
                 }
-                None => match config.floor_fit() {
-                    FloorFit::Lowest => lowest(),
-                    FloorFit::Stance => fit_stance(capture, up, frames.clone(), metres_per_unit).unwrap_or_else(lowest),
-                },
+                None => fit_floor(capture, up, frames.clone(), metres_per_unit, config.floor_fit()),
             };
             let height = (floor.offset - floor.normal.dot(origin)) * scale - body_radius;
             Some(GroundSetup {
@@ -343,10 +338,4 @@ fn check_frame_range(key: &str, a: usize, b: usize, first: usize, last: usize) -
         return Err(invalid(key, format!("[{a}, {b}] is outside the capture's motion frames {first}..={last}")));
     }
     Ok(())
-}
-
-/// Lowest joint height along `up` over motion frames `frames`, in file units.
-fn lowest_in(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>) -> f64 {
-    let u = up.vector();
-    frames.flat_map(|k| capture.positions(k).iter().map(move |p| p.dot(u))).fold(f64::INFINITY, f64::min)
 }

@@ -3,7 +3,9 @@
 use super::capture_args::CaptureArgs;
 use super::numbers::exact;
 use super::CliError;
-use mocapsim::bvh::{Capture, JointKind, PositionChannels, TPoseCheck, UnitGuess};
+use mocapsim::bvh::{Capture, JointKind, PositionChannels, TPoseCheck, UnitGuess, UpAxis};
+use mocapsim::sim::floor::fit_floor;
+use mocapsim::sim::{FloorFit, FloorPlane, PreparedCapture};
 use serde::Serialize;
 
 /// Arguments of `mocapsim info`.
@@ -38,6 +40,25 @@ struct TPoseInfo {
     dropped: bool,
 }
 
+/// One floor fit as `info` reports it: the plane and where it lies under the capture's start.
+#[derive(Debug, Serialize)]
+struct FloorInfo {
+    #[serde(flatten)]
+    plane: FloorPlane,
+    /// The angle between the plane's normal and the up axis, degrees.
+    tilt_deg: f64,
+    /// The plane's height along the up axis under the root's first motion frame (file units).
+    height_at_start: f64,
+}
+
+/// The floors a run would stand on without `--floor`: `lowest` (the paper's controllers'
+/// default) and `stance` (the torque controller's), over the motion frames.
+#[derive(Debug, Serialize)]
+struct FloorsInfo {
+    lowest: FloorInfo,
+    stance: FloorInfo,
+}
+
 /// The whole `info --json` document.
 #[derive(Debug, Serialize)]
 struct InfoReport {
@@ -55,7 +76,20 @@ struct InfoReport {
     units: UnitGuess,
     height_m: f64,
     position_channels: &'static str,
+    floor: FloorsInfo,
     joints: Vec<JointInfo>,
+}
+
+/// The floors fitted to the capture's motion frames, in the guessed up axis and units.
+fn floors(capture: &Capture, up: UpAxis, metres_per_unit: f64) -> FloorsInfo {
+    let prepared = PreparedCapture::new(capture);
+    let frames = 0..prepared.frame_count();
+    let start = prepared.positions(0).first().copied().unwrap_or_default();
+    let fit = |f: FloorFit| {
+        let plane = fit_floor(&prepared, up, frames.clone(), metres_per_unit, f);
+        FloorInfo { tilt_deg: plane.tilt_degrees(up), height_at_start: plane.height_under(start, up), plane }
+    };
+    FloorsInfo { lowest: fit(FloorFit::Lowest), stance: fit(FloorFit::Stance) }
 }
 
 fn report(capture: &Capture, file: String) -> InfoReport {
@@ -64,6 +98,7 @@ fn report(capture: &Capture, file: String) -> InfoReport {
     let kin = capture.kinematics();
     let up = capture.guess_up_axis();
     let units = capture.guess_units(up);
+    let floor = floors(capture, up, units.metres_per_unit);
     let joints = (0..sk.len())
         .map(|i| {
             let j = sk.joint(i);
@@ -97,6 +132,7 @@ fn report(capture: &Capture, file: String) -> InfoReport {
         height_m: units.height_units * units.metres_per_unit,
         units,
         position_channels: capture.options.position_channels.name(),
+        floor,
         joints,
     }
 }
@@ -140,6 +176,17 @@ fn print_text(r: &InfoReport) {
         .collect();
     let rules = if rules.is_empty() { "none in this file".to_string() } else { rules.join(", ") };
     println!("position channels: {} -> {rules}", r.position_channels);
+    for (name, f) in [("lowest", &r.floor.lowest), ("stance", &r.floor.stance)] {
+        let how = match (f.plane.fit, f.plane.stance_points) {
+            (FloorFit::Stance, n) => format!("fitted through {n} stance points"),
+            (FloorFit::Lowest, _) if name == "stance" => "too few stance points: the lowest joint".to_string(),
+            (FloorFit::Lowest, _) => "the lowest joint".to_string(),
+        };
+        println!(
+            "floor {name}: at {} = {:.4} units under the start, tilt {:.2}° ({how}; --floor-fit {name})",
+            r.up_axis, f.height_at_start, f.tilt_deg
+        );
+    }
     println!("joints:");
     for j in &r.joints {
         let indent = "  ".repeat(j.depth + 1);
