@@ -67,10 +67,12 @@ fn only_the_root_gets_an_external_force_and_torques_come_in_pairs() {
 }
 
 /// Linear momentum is conserved to about 1e-6 of the bodies' summed momenta; angular momentum
-/// is not: Rapier's joint motors, which carry the links' orientation feedback, leak it
-/// (measured 0.2 of the bodies' summed momenta over 100 frames of 02_01; about 1e-3 without
-/// motors). This bound pins today's leak so that a change adding more shows; the cause is
-/// open (see docs/results.md).
+/// is not (0.2 of them over 60 frames of 02_01, with Rapier's gyroscopic forces on or off).
+/// The leak is Rapier 0.36's joint solve between bodies of anisotropic inertia, not our torques:
+/// `cargo run -p mocapsim-sim --example motor_momentum` shows two linked balls conserving it to
+/// 1e-5 and two linked capsules leaking several times their momenta per second, with motors or
+/// without, at any step or iteration count. This bound pins today's leak so that a change
+/// adding more shows.
 const ANGULAR_DRIFT: f64 = 0.3;
 
 #[test]
