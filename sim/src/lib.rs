@@ -26,6 +26,7 @@ pub mod body_plan;
 mod central_difference;
 pub mod config;
 pub mod controller;
+pub mod cuts;
 pub mod export;
 pub mod floor;
 pub mod forces;

@@ -1,0 +1,45 @@
+//! Cut detection on the shared captures: the two files with jumps (`salsa_10_daz` jumps a limb
+//! at frame 357, `05_06_leeds_reexport` has a run of re-export glitches) are found, and no
+//! clean capture is (every other CMU file and every file of `other/`). A false cut would reset a run's bodies in the middle of real motion; a
+//! missed one lets a run diverge or open its joints on a jump no body can follow.
+
+use mocapsim_bvh::{Capture, CaptureOptions};
+use mocapsim_sim::cuts::find_cuts;
+use mocapsim_sim::PreparedCapture;
+use std::path::PathBuf;
+
+fn shared(dir: &str) -> Option<PathBuf> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/bvh").join(dir);
+    if path.is_dir() {
+        return Some(path);
+    }
+    assert!(std::env::var_os("MOCAPSIM_REQUIRE_SHARED").is_none(), "{} is missing", path.display());
+    eprintln!("skipping: {} not found", path.display());
+    None
+}
+
+/// The cuts of `path`, in file frame numbers.
+fn cuts_of(path: &PathBuf) -> Vec<usize> {
+    let capture = PreparedCapture::new(&Capture::load(path, CaptureOptions::default()).unwrap());
+    let first = capture.first_frame;
+    find_cuts(&capture, 0..capture.frame_count(), capture.figure_height()).into_iter().map(|k| k + first).collect()
+}
+
+#[test]
+fn the_glitched_captures_have_cuts_and_the_clean_ones_none() {
+    let Some(cmu) = shared("cmu") else { return };
+    let salsa = cuts_of(&cmu.join("variants/salsa_10_daz.bvh"));
+    assert!(salsa.contains(&357), "salsa_10_daz's jump at frame 357 (its divergence frame): {salsa:?}");
+    let leeds = cuts_of(&cmu.join("variants/05_06_leeds_reexport.bvh"));
+    assert!(leeds.len() >= 4, "05_06_leeds_reexport's glitches: {leeds:?}");
+    let mut clean: Vec<PathBuf> = std::fs::read_dir(&cmu).unwrap().map(|e| e.unwrap().path()).collect();
+    clean.extend(std::fs::read_dir(cmu.join("variants")).unwrap().map(|e| e.unwrap().path()));
+    clean.extend(std::fs::read_dir(cmu.join("../other")).unwrap().map(|e| e.unwrap().path()));
+    for path in clean.iter().filter(|p| p.extension().is_some_and(|e| e == "bvh")) {
+        let name = path.file_stem().unwrap().to_string_lossy();
+        if name == "salsa_10_daz" || name == "05_06_leeds_reexport" {
+            continue;
+        }
+        assert_eq!(cuts_of(path), Vec::<usize>::new(), "{name}");
+    }
+}
