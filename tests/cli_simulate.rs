@@ -16,6 +16,8 @@ fn metrics_json_has_the_documented_keys_and_meets_the_targets() {
     for key in ["mean_sq_err", "var", "mpjpe_mm", "max_joint_gap_mm", "diverged", "diverged_at_frame", "frames", "wall_seconds", "joints"] {
         assert!(v.get(key).is_some(), "missing {key}");
     }
+    // The targets of the default run (docs/results.md, section 1); 12_01 measures 4.6e-6
+    // units² and 0.45 mm.
     assert!(v["mean_sq_err"].as_f64().unwrap() <= 0.01);
     assert!(v["max_joint_gap_mm"].as_f64().unwrap() <= 1.0);
     assert_eq!(v["diverged"], false);
@@ -48,14 +50,19 @@ fn exported_bvh_and_positions_round_trip_through_the_cli() {
     let dir = tempfile::tempdir().unwrap();
     let bvh = dir.path().join("sim.bvh");
     let csv = dir.path().join("sim.csv");
+    let m = dir.path().join("m.json");
     let f = fixture("141_02.bvh");
-    let o = mocapsim(["simulate", f.to_str().unwrap(), "--model", "skeleton", "--out", bvh.to_str().unwrap(), "--positions-out", csv.to_str().unwrap()]);
+    let o = mocapsim(["simulate", f.to_str().unwrap(), "--model", "skeleton", "--out", bvh.to_str().unwrap(), "--positions-out", csv.to_str().unwrap(), "--metrics", m.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
+    // Millimetres per BVH unit, as the run reports it (CMU units are 0.056444 m).
+    let mm_per_unit = json(&m)["run"]["metres_per_unit"].as_f64().unwrap() * 1000.0;
     // The exported file's own positions match the simulated positions, row for row.
     let exported = stdout(&mocapsim(["positions", bvh.to_str().unwrap()]));
     let simulated = std::fs::read_to_string(&csv).unwrap();
     assert_eq!(exported.lines().count(), simulated.lines().count());
     assert_eq!(simulated.lines().next(), Some("frame,time,joint,x,y,z"));
+    // A row per simulated frame (1..=112) and joint: rows to compare, not an empty pass.
+    assert_eq!(simulated.lines().count(), 1 + 112 * 31);
     let mut worst: f64 = 0.0;
     for (a, b) in exported.lines().zip(simulated.lines()).skip(1) {
         let (a, b): (Vec<&str>, Vec<&str>) = (a.split(',').collect(), b.split(',').collect());
@@ -64,7 +71,9 @@ fn exported_bvh_and_positions_round_trip_through_the_cli() {
             worst = worst.max((a[k].parse::<f64>().unwrap() - b[k].parse::<f64>().unwrap()).abs());
         }
     }
-    assert!(worst * 56.444 < 5.0, "exported positions within 5 mm: {} mm", worst * 56.444);
+    // 2.7 mm measured: the skeleton model's unlinked capsules start up to 3.9 mm off their
+    // parent's end, which one rigid skeleton cannot follow (sim/tests/export.rs).
+    assert!(worst * mm_per_unit < 5.0, "exported positions within 5 mm: {} mm", worst * mm_per_unit);
     // Never over the input, never over an existing file without --force.
     let again = mocapsim(["simulate", f.to_str().unwrap(), "--out", bvh.to_str().unwrap()]);
     assert_eq!(again.status.code(), Some(2));

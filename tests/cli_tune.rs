@@ -55,25 +55,79 @@ fn both_methods_plot_their_convergence() {
     assert!(std::fs::read(&plot).unwrap().starts_with(b"\x89PNG"));
 }
 
+/// A pseudo-terminal (master, slave): the progress bar draws only on a terminal.
+#[cfg(unix)]
+fn pseudo_terminal() -> (std::fs::File, std::fs::File) {
+    use std::os::fd::FromRawFd;
+    let (mut master, mut slave) = (-1, -1);
+    // Wide enough that the bar's line keeps its "N/M sims" count.
+    let size = libc::winsize { ws_row: 24, ws_col: 160, ws_xpixel: 0, ws_ypixel: 0 };
+    // SAFETY: openpty writes two descriptors into the two ints; the name and termios pointers
+    // may be null, and the window size outlives the call.
+    let rc = unsafe { libc::openpty(&mut master, &mut slave, std::ptr::null_mut(), std::ptr::null(), &size) };
+    assert_eq!(rc, 0, "openpty: {}", std::io::Error::last_os_error());
+    // SAFETY: both descriptors are open and owned by nothing else.
+    unsafe { (std::fs::File::from_raw_fd(master), std::fs::File::from_raw_fd(slave)) }
+}
+
+/// The largest simulation count the progress bar has shown (`… 3/900 sims …`).
+fn simulations_shown(progress: &str) -> usize {
+    progress
+        .match_indices(" sims")
+        .filter_map(|(at, _)| {
+            let count = progress[..at].rsplit(|c: char| c.is_whitespace() || c == ']').next()?;
+            count.split('/').next()?.parse().ok()
+        })
+        .max()
+        .unwrap_or(0)
+}
+
 #[cfg(unix)]
 #[test]
 fn ctrl_c_stops_cleanly_and_still_writes_the_best_so_far() {
+    use std::io::Read;
     use std::process::{Command, Stdio};
+    use std::sync::mpsc::{self, RecvTimeoutError};
     use std::time::{Duration, Instant};
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("t.json");
+    let (mut terminal, stderr_side) = pseudo_terminal();
     let mut child = Command::new(env!("CARGO_BIN_EXE_mocapsim"))
         .args(["tune", "fixtures/bvh/12_01.bvh", "--controller", "paper", "--unit-scale", "1", "--points", "100000", "--max-order", "19", "--threads", "1", "--out"])
         .arg(&out)
         .current_dir(root())
         .stdout(Stdio::null())
-        .stderr(Stdio::null())
+        .stderr(Stdio::from(stderr_side))
         .spawn()
         .unwrap();
-    // Let a few simulations finish, then interrupt as a terminal's Ctrl-C would.
-    std::thread::sleep(Duration::from_millis(2500));
-    let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
-    assert!(status.success());
+    // Read the terminal as the tuner draws on it (a full pty would block the tuner).
+    let (tx, rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        let mut buf = [0u8; 4096];
+        // Ends with an error (EIO) or 0 once the tuner has exited and closed its side.
+        while let Ok(n @ 1..) = terminal.read(&mut buf) {
+            if tx.send(buf[..n].to_vec()).is_err() {
+                break;
+            }
+        }
+    });
+    // Interrupt, as a terminal's Ctrl-C would, once the bar counts a finished simulation; the
+    // deadline only keeps a broken tuner from hanging the suite (a simulation takes about a second).
+    let deadline = Instant::now() + Duration::from_secs(120);
+    let mut progress = String::new();
+    while simulations_shown(&progress) == 0 {
+        assert!(Instant::now() < deadline, "no progress within 120 s; the tuner drew:\n{progress}");
+        match rx.recv_timeout(Duration::from_millis(100)) {
+            Ok(bytes) => progress.push_str(&String::from_utf8_lossy(&bytes)),
+            Err(RecvTimeoutError::Timeout) => {}
+            Err(RecvTimeoutError::Disconnected) => {
+                panic!("the tuner closed its terminal before any progress:\n{progress}")
+            }
+        }
+    }
+    let pid = libc::pid_t::try_from(child.id()).unwrap();
+    // SAFETY: kill only sends a signal; the child has not been waited for, so its pid is ours.
+    assert_eq!(unsafe { libc::kill(pid, libc::SIGINT) }, 0, "{}", std::io::Error::last_os_error());
     let started = Instant::now();
     let code = loop {
         if let Some(s) = child.try_wait().unwrap() {
@@ -87,4 +141,12 @@ fn ctrl_c_stops_cleanly_and_still_writes_the_best_so_far() {
     assert_eq!(v["stopped"], true);
     assert!(v["evaluations"].as_u64().unwrap() >= 1 && v["evaluations"].as_u64().unwrap() < 100000 * 9);
     assert!(v["mean_sq_err"].as_f64().unwrap().is_finite());
+}
+
+#[test]
+fn simulations_shown_reads_the_bars_count() {
+    assert_eq!(simulations_shown(""), 0);
+    assert_eq!(simulations_shown("monte-carlo [>    ] 0/900000 sims, 0/s"), 0);
+    let drawn = "\r\x1b[2Kmonte-carlo [>    ] 0/900000 sims, 0/s\r\x1b[2Kmonte-carlo [=>   ] 12/900000 sims, 3.1/s";
+    assert_eq!(simulations_shown(drawn), 12);
 }

@@ -69,6 +69,9 @@ fn two_frames_give_two_different_panels_with_ghost_and_bodies() {
     let mut colours: Vec<[u8; 4]> = img.pixels().map(|p| p.0).collect();
     colours.sort_unstable();
     colours.dedup();
+    // Measured on lavapipe: 5222 colours, ~450 ghost and ~1300 body pixels per panel, 40 000
+    // pixels differing between the panels; the bounds are a third or less of that, so only a
+    // layer that is missing (0) or mostly hidden fails.
     assert!(colours.len() > 100, "image looks blank: {} colours", colours.len());
     for (panel, x0) in [(0, 0), (1, PANEL.0)] {
         let ghost = count(&img, x0, is_ghost);

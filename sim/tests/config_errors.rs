@@ -2,7 +2,7 @@
 //! for joint names lists the valid ones; never a panic.
 
 use mocapsim_bvh::{Capture, CaptureOptions};
-use mocapsim_sim::{run, ConfigError, KvScale, PreparedCapture, Record, Scenario, SimConfig};
+use mocapsim_sim::{run, KvScale, PreparedCapture, Record, Scenario, SimConfig};
 use std::path::Path;
 
 fn capture() -> PreparedCapture {
@@ -50,5 +50,4 @@ fn scenario_files_name_the_file_and_the_key() {
     assert!(e.contains("ragdoll"), "{e}");
     let e = Scenario::parse("params = \"missing.json\"\n", Path::new("/nowhere/s.toml")).unwrap_err().to_string();
     assert!(e.starts_with("/nowhere/s.toml: params: /nowhere/missing.json: cannot read"), "{e}");
-    let _ = ConfigError::Invalid { key: String::new(), message: String::new() };
 }

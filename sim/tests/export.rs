@@ -47,6 +47,8 @@ fn exported_motion_reproduces_the_simulated_positions() {
         }
         let to_mm = out.info.metres_per_unit * 1000.0;
         let (mm, defect_mm) = (worst * to_mm, defect * to_mm);
+        // Measured: independent 0.34 mm (no defect; their bones stretch a little, one rigid
+        // skeleton cannot), constrained 0.33 mm (defect 0.28), skeleton 3.0 mm (defect 3.9).
         assert!(mm < 0.5 + 2.0 * defect_mm, "{model:?}: exported FK is {mm} mm from the simulation (its own joint defects reach {defect_mm} mm)");
         if model != BodyModel::Skeleton {
             assert!(mm < 1.0, "{model:?}: {mm} mm");
@@ -112,6 +114,7 @@ fn export_reads_the_same_both_ways(path: &std::path::Path, model: BodyModel, fra
     let replaced = read_as(&exported, PositionChannels::Replace);
     let added = read_as(&exported, PositionChannels::Add);
     let gap = largest_gap(&replaced, &added);
+    // Zero as measured; 1e-6 units leaves only floating-point rounding in the two readings.
     assert!(gap <= 1e-6, "{name} {model:?}: the export reads {gap} units apart under replace and add");
     // And what both read is the simulation (frame k of the run is exported frame k, after the
     // T-pose frame when one is kept).
@@ -138,14 +141,16 @@ fn export_reads_the_same_both_ways(path: &std::path::Path, model: BodyModel, fra
 fn exports_read_the_same_under_replace_and_add() {
     let cmu = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../fixtures/bvh/141_02.bvh");
     for model in [BodyModel::Independent, BodyModel::Constrained] {
-        // A CMU root has a zero OFFSET: its own file already reads the same both ways.
+        // A CMU root has a zero OFFSET: its own file already reads the same both ways (0 as
+        // measured; 1e-9 units is rounding).
         assert!(export_reads_the_same_both_ways(&cmu, model, None) <= 1e-9);
         // A Blender-style rig: the root's channels are deltas over a 0.718 m OFFSET, its
-        // 6-channel children repeat their OFFSETs; the file itself reads 0.7 m apart.
+        // 6-channel children repeat their OFFSETs; the file itself reads up to 1.12 m apart.
         if let Some(rigify) = shared("other/bvhtools_test3.bvh") {
             assert!(export_reads_the_same_both_ways(&rigify, model, Some([1000, 1119])) > 0.5);
         }
-        // MotionBuilder: an absolute root over a non-zero OFFSET.
+        // MotionBuilder: an absolute root over a non-zero OFFSET; added twice, the file reads
+        // 157 units (cm) apart.
         if let Some(motionbuilder) = shared("other/mass_walk.bvh") {
             assert!(export_reads_the_same_both_ways(&motionbuilder, model, None) > 10.0);
         }

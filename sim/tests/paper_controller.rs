@@ -2,7 +2,6 @@
 //! they are reset; this scene fails if a frame's force leaks into the next (the velocity would
 //! run away) or if less or more than one frame's force is applied.
 
-use glam::DVec3;
 use mocapsim_bvh::{Bvh, Capture, CaptureOptions, TPosePolicy};
 use mocapsim_sim::{run, BodyModel, ControllerKind, PreparedCapture, Record, SimConfig};
 
@@ -51,6 +50,8 @@ fn one_frame_of_force_per_frame_matches_the_closed_form() {
         59 => (x(59) - x(58)) / dt,
         f => (x(f + 1) - x(f - 1)) / (2.0 * dt),
     };
+    // One momentum per frame, the initial pose included: an empty record would pass the loop.
+    assert_eq!(v.len(), 60);
     let mut expected = target(0);
     for (f, &got) in v.iter().enumerate() {
         if f > 0 {
@@ -68,5 +69,4 @@ fn under_gravity_the_paper_law_lags_by_g_over_kf() {
     // Up is +y here: the body settles into falling at g/Kf while its target stands still.
     let vy = f64::from(out.momenta.last().unwrap()[0].0.y);
     assert!((vy + g / kf).abs() < 1e-3, "{vy} vs {}", -g / kf);
-    let _ = DVec3::ZERO;
 }

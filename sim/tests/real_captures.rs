@@ -34,12 +34,17 @@ fn default_constrained_skeleton_meets_the_targets_on_cmu_captures() {
         let m = &out.metrics;
         let name = path.display();
         assert!(!m.diverged, "{name}");
+        // The targets of the default run (docs/results.md, section 1); these files measure
+        // 4.6e-6 to 2.5e-4 units² and 0.25 to 0.52 mm.
         assert!(m.mean_sq_err <= 0.01, "{name}: ē²ρ = {}", m.mean_sq_err);
         let gap = m.max_joint_gap_mm.unwrap();
         assert!(gap <= 1.0, "{name}: joint gap {gap} mm");
         // Flat over time: the typical (median) error of the last third is not worse than the
         // first third's by more than noise; glitch frames of a capture do not count as growth.
+        // 3×: 01_14's faster last third measures 2.8×; 1e-5 units² is an error of 0.18 mm at
+        // CMU scale (√1e-5 × 56.4 mm), below which a change is noise (02_01: 1.7e-6 → 1.0e-5).
         assert!(m.growth.last_third_median <= 3.0 * m.growth.first_third_median + 1e-5, "{name}: {:?}", m.growth);
+        // CMU's unit, from the unit table of `mocapsim_bvh::guess_units`.
         assert_eq!(out.info.unit_scale, 0.056444, "{name}: CMU units are guessed");
         assert_eq!(out.info.merged_joints.len(), 10, "{name}: CMU's zero-length bones");
     }
@@ -51,7 +56,11 @@ fn the_papers_law_in_metres_drifts_under_gravity_and_the_pd_law_does_not() {
     let paper = SimConfig { controller: ControllerKind::Paper, ground: false, ..SimConfig::default() };
     let p = run(&capture, &paper, Record::default()).unwrap().metrics;
     let d = run(&capture, &SimConfig::default(), Record::default()).unwrap().metrics;
+    // The paper's law lags g/Kf = 0.41 m/s, 7.2 units/s: 31 units behind after 4.35 s, a mean
+    // of 31²/3 ≈ 320 units² (measured 320, against pd's 4.6e-6); 100× is a floor far below.
     assert!(p.mean_sq_err > 100.0 * d.mean_sq_err, "paper {} vs pd {}", p.mean_sq_err, d.mean_sq_err);
+    // A lag growing linearly grows the squared error ~t²: the last third's median measures 26×
+    // the first's, and the flatness bound of the pd test above is 3×.
     assert!(p.growth.last_third_median > 3.0 * p.growth.first_third_median, "{:?}", p.growth);
 }
 
@@ -74,14 +83,19 @@ fn absurd_gains_diverge_and_say_where() {
     let m = run(&capture, &config, Record::default()).unwrap().metrics;
     assert!(m.diverged);
     let at = m.diverged_at_frame.unwrap();
-    assert!((2..344).contains(&at), "{at}");
-    assert!(m.frames < 342, "the run stopped at the divergence");
+    // The first file frame is the start; every later one is stepped and may diverge.
+    let file_frames = capture.file_frames();
+    assert!((file_frames.start + 1..file_frames.end).contains(&at), "{at} outside {file_frames:?}");
+    assert!(m.frames < file_frames.len() - 1, "the run stopped at the divergence");
     assert!(m.mean_sq_err.is_finite());
 }
 
 #[test]
 fn the_ground_holds_the_papers_sinking_figure_up() {
-    // Under real gravity the paper's law sinks by g/Kf per second; the floor stops the feet.
+    // Under real gravity the paper's law sinks by g/Kf per second, 31 units over this capture
+    // (see above); the floor stops the feet. A joint point stays a body radius above the
+    // plane, less a few percent that Rapier's contacts may sink, and 0.5 units (28 mm) of
+    // slack against that 31 (the lowest point measures 0.08 units under the radius).
     let capture = load(&bundled()[2]);
     let config = SimConfig { controller: ControllerKind::Paper, ..SimConfig::default() };
     let out = run(&capture, &config, Record { poses: true, ..Record::default() }).unwrap();

@@ -50,13 +50,19 @@ fn parallel_equals_sequential_for_any_thread_count() {
 fn diverged_candidates_are_recorded_and_never_chosen() {
     let (c, base) = capture("02_01.bvh", [1, 120]);
     let captures = vec![c];
-    // A walk from an unstable Kf: its first candidates fly apart, later ones may not.
-    let config = TuneConfig { base, seed_kf: Some(2000.0), points: 3, max_order: 3, step: 900.0, seed: 3, ..TuneConfig::default() };
+    // A walk from a stable pair (Kf 200 is below the paper's law's limit of 2/h = 240 at 120 fps)
+    // with steps so wide that its later candidates, with Kvc at −49 and below, fly apart.
+    let config =
+        TuneConfig { base, seed_kf: Some(200.0), points: 4, max_order: 3, step: 60.0, seed: 3, ..TuneConfig::default() };
     let outcome = run(&captures, &config, 2);
     assert!(outcome.failures() > 0);
-    if let Some(best) = &outcome.best {
-        assert!(best.failure.is_none() && best.mean_sq_err.is_some());
-    }
+    assert!(outcome.failures() < outcome.evaluations.len(), "this walk reaches stable candidates too");
+    let best = outcome.best.as_ref().expect("a best among the stable candidates");
+    assert!(best.failure.is_none() && best.mean_sq_err.is_some());
+    // The best is the lowest error among the candidates that did not fail.
+    let stable = outcome.evaluations.iter().filter(|e| e.failure.is_none());
+    let lowest = stable.filter_map(|e| e.mean_sq_err).fold(f64::INFINITY, f64::min);
+    assert_eq!(best.mean_sq_err.map(f64::to_bits), Some(lowest.to_bits()));
     let all_bad = TuneConfig { seed_kf: Some(5000.0), step: 0.0, ..config };
     let outcome = run(&captures, &all_bad, 2);
     assert_eq!(outcome.failures(), outcome.evaluations.len());

@@ -1,5 +1,9 @@
 //! Headless rendering: bodies, ghost, grid, highlight, depth order and force arrows show up in
 //! the image.
+//!
+//! Needs a graphics adapter (a GPU, or Mesa's lavapipe: `apt-get install mesa-vulkan-drivers`).
+//! Without any adapter at all each test prints why and passes, unless
+//! `MOCAPSIM_REQUIRE_GPU_ADAPTER=1` is set (as CI does), when it fails.
 
 mod support;
 
@@ -12,7 +16,16 @@ use support::chain_backend::{ChainBackend, default_settings};
 
 const SIZE: (u32, u32) = (320, 240);
 
-/// Renders, or prints why not and returns `None` when no adapter at all exists.
+/// Prints why a test is skipped when no adapter at all exists; fails instead when
+/// `MOCAPSIM_REQUIRE_GPU_ADAPTER=1` says one must.
+fn skip_for_no_adapter(why: &str) {
+    if std::env::var("MOCAPSIM_REQUIRE_GPU_ADAPTER").is_ok_and(|v| v == "1") {
+        panic!("MOCAPSIM_REQUIRE_GPU_ADAPTER=1 but there is no graphics adapter ({why})");
+    }
+    println!("SKIPPED: no graphics adapter ({why}); install mesa-vulkan-drivers to run this test");
+}
+
+/// Renders, or returns `None` when no adapter at all exists (see [`skip_for_no_adapter`]).
 fn stills(frames: &[SceneFrame], size: (u32, u32)) -> Option<RgbaImage> {
     match Headless::open() {
         Ok(gpu) => {
@@ -20,7 +33,7 @@ fn stills(frames: &[SceneFrame], size: (u32, u32)) -> Option<RgbaImage> {
             Some(render_stills_on(&gpu, frames, size).unwrap_or_else(|e| panic!("render failed: {e}")))
         }
         Err(RenderError::NoAdapter(why)) => {
-            println!("SKIPPED: no graphics adapter ({why}); install mesa-vulkan-drivers to run this test");
+            skip_for_no_adapter(&why);
             None
         }
         Err(e) => panic!("could not open a device: {e}"),
@@ -31,7 +44,7 @@ fn stills(frames: &[SceneFrame], size: (u32, u32)) -> Option<RgbaImage> {
 fn render_stills_opens_its_own_device() {
     match render_stills(&[synthetic(0.0)], (64, 48)) {
         Ok(img) => assert_eq!(img.dimensions(), (64, 48)),
-        Err(RenderError::NoAdapter(why)) => println!("SKIPPED: no graphics adapter ({why})"),
+        Err(RenderError::NoAdapter(why)) => skip_for_no_adapter(&why),
         Err(e) => panic!("render failed: {e}"),
     }
 }
