@@ -65,6 +65,11 @@ impl<'a> Lexer<'a> {
         self.src.len() - self.pos
     }
 
+    /// The input from the cursor on.
+    pub(crate) fn rest(&self) -> &'a [u8] {
+        &self.src[self.pos..]
+    }
+
     /// Consumes one line break at the cursor if there is one.
     fn eat_line_break(&mut self) -> bool {
         match self.src.get(self.pos) {

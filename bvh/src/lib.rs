@@ -19,6 +19,7 @@ mod capture;
 mod channel;
 mod error;
 mod fk;
+mod frames;
 mod lexer;
 mod motion;
 mod parse;

@@ -5,9 +5,13 @@
 //! glued to braces (`ROOT Hips{`), CRLF/LF/CR line endings, tabs, a UTF-8 byte-order mark, no
 //! trailing newline, `Frame Time:0.03` without a space, and scientific notation. The declared
 //! `Frames:` count is checked against the data but never used to size an allocation.
+//!
+//! The frame lines take the fast path in `frames.rs` (bytes straight to numbers, large captures in
+//! parallel chunks); when it gives up, the lexer reads them again here and names the first error.
 
 use crate::channel::Channel;
 use crate::error::ParseError;
+use crate::frames;
 use crate::lexer::{Lexer, Token};
 use crate::motion::Motion;
 use crate::skeleton::{Joint, JointKind, Skeleton};
@@ -49,10 +53,24 @@ pub const MAX_DEPTH: usize = 256;
 /// assert_eq!(err.to_string(), "bad.bvh:2:1: expected ROOT, found `JOINT`");
 /// ```
 pub fn parse(text: &[u8], source_name: &str, options: ParseOptions) -> Result<Bvh, ParseError> {
+    parse_with(text, source_name, options, FrameReader::Fast)
+}
+
+/// How the frame lines are read: both give the same result, the lexer alone is the reference.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum FrameReader {
+    /// `frames::read_frames`, falling back to the lexer when it gives up.
+    Fast,
+    /// The lexer only (what the fast path is checked against).
+    #[cfg_attr(not(test), allow(dead_code))]
+    Lexer,
+}
+
+fn parse_with(text: &[u8], source_name: &str, options: ParseOptions, reader: FrameReader) -> Result<Bvh, ParseError> {
     let text = text.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(text);
     let mut parser = Parser { lx: Lexer::new(text), source: source_name, joints: Vec::new(), next_column: 0 };
     let skeleton = parser.hierarchy()?;
-    let motion = parser.motion(skeleton.channel_count(), options)?;
+    let motion = parser.motion(skeleton.channel_count(), options, reader)?;
     Ok(Bvh { skeleton, motion })
 }
 
@@ -152,9 +170,11 @@ impl<'a> Parser<'a, '_> {
     fn offset(&mut self) -> Result<DVec3, ParseError> {
         let mut v = [0.0; 3];
         for (k, slot) in v.iter_mut().enumerate() {
-            let what = format!("OFFSET value {} of 3 (a number)", k + 1);
             let t = self.next();
-            *slot = self.number(t, &what)?;
+            // The message is only formatted for an error: no allocation per value.
+            *slot = t
+                .and_then(|t| parse_f64(t.text))
+                .ok_or_else(|| self.error(t.as_ref(), format!("OFFSET value {} of 3 (a number)", k + 1)))?;
         }
         Ok(DVec3::from_array(v))
     }
@@ -168,10 +188,9 @@ impl<'a> Parser<'a, '_> {
         let mut channels: Vec<Channel> = Vec::with_capacity(count);
         for k in 0..count {
             let t = self.next();
-            let expected = format!("channel {} of {count} (Xposition … Zrotation)", k + 1);
             let channel = t
                 .and_then(|t| std::str::from_utf8(t.text).ok()?.parse::<Channel>().ok())
-                .ok_or_else(|| self.error(t.as_ref(), expected))?;
+                .ok_or_else(|| self.error(t.as_ref(), format!("channel {} of {count} (Xposition … Zrotation)", k + 1)))?;
             if channels.contains(&channel) {
                 return Err(self.error(t.as_ref(), format!("a channel not already listed for this joint ({channel} is repeated)")));
             }
@@ -291,7 +310,7 @@ impl<'a> Parser<'a, '_> {
         self.next().ok_or_else(|| self.error(None, format!("a value after `{key}`")))
     }
 
-    fn motion(&mut self, channels: usize, options: ParseOptions) -> Result<Motion, ParseError> {
+    fn motion(&mut self, channels: usize, options: ParseOptions, reader: FrameReader) -> Result<Motion, ParseError> {
         let frames_token = self.keyed_value("Frames:")?;
         let declared = std::str::from_utf8(frames_token.text)
             .ok()
@@ -312,6 +331,25 @@ impl<'a> Parser<'a, '_> {
         if channels == 0 {
             return self.motion_without_channels(declared, frame_time);
         }
+        let declared_values = usize::try_from(declared).unwrap_or(usize::MAX).saturating_mul(channels);
+        if reader == FrameReader::Fast
+            && let Some((values, frames)) = frames::read_frames(self.lx.rest(), channels, declared_values, frames::CHUNK_BYTES)
+            && (frames as u64 == declared || options.frame_count == FrameCount::FromData)
+        {
+            return Ok(Motion::new(frame_time, channels, values).expect("every frame read has exactly `channels` values"));
+        }
+        self.frames_with_lexer(channels, declared, frames_line, frame_time, options)
+    }
+
+    /// Reads the frame lines token by token, naming the first error's line and column.
+    fn frames_with_lexer(
+        &mut self,
+        channels: usize,
+        declared: u64,
+        frames_line: usize,
+        frame_time: f64,
+        options: ParseOptions,
+    ) -> Result<Motion, ParseError> {
         // Never trust `Frames:` for sizing: each value needs at least two bytes of text.
         let by_size = self.lx.remaining() / 2;
         let capacity = usize::try_from(declared).unwrap_or(usize::MAX).saturating_mul(channels).min(by_size);
@@ -484,5 +522,112 @@ mod tests {
         let b = parse_str(s).unwrap();
         assert!(b.skeleton.joint(1).channels.is_empty());
         assert_eq!(b.skeleton.joint(2).first_channel, 3);
+    }
+
+    /// Both frame readers on `text`: the same frames bit for bit, or the same error.
+    fn same_either_way(text: &[u8], options: ParseOptions) -> Result<Bvh, ParseError> {
+        let fast = parse_with(text, "t.bvh", options, FrameReader::Fast);
+        let lexer = parse_with(text, "t.bvh", options, FrameReader::Lexer);
+        match (&fast, &lexer) {
+            (Ok(a), Ok(b)) => {
+                assert_eq!(a.skeleton, b.skeleton);
+                assert_eq!(a.motion.channels(), b.motion.channels());
+                let bits = |m: &Motion| m.values().iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert!(bits(&a.motion) == bits(&b.motion), "the fast path read other values");
+            }
+            (a, b) => assert_eq!(a.as_ref().err(), b.as_ref().err()),
+        }
+        fast
+    }
+
+    /// MINIMAL's header with `frames` lines of nine values, several chunks long from 30 000 on.
+    fn long_capture(frames: usize, line_break: &str) -> String {
+        let header = MINIMAL.split("1 2 3 4 5 6").next().unwrap().replace("Frames: 2", &format!("Frames: {frames}"));
+        let mut s = header.replace('\n', line_break);
+        for f in 0..frames {
+            let (k, x) = (f % 997, (f % 997) as f64 * 0.37);
+            s += &format!("{k} -{x:.6} {:e} 1.42391e-05 0 -0 +{x:.3}\t.5 {k}.{line_break}", x * 1e-7);
+            if f % 5000 == 0 {
+                s += line_break; // a blank line now and then
+            }
+        }
+        s
+    }
+
+    #[test]
+    fn the_fast_path_reads_every_line_ending_in_parallel_chunks_as_the_lexer_does() {
+        for line_break in ["\n", "\r\n", "\r"] {
+            let text = long_capture(30_000, line_break);
+            assert!(text.len() > 4 * frames::CHUNK_BYTES);
+            let b = same_either_way(text.as_bytes(), ParseOptions::default()).unwrap();
+            assert_eq!(b.motion.frame_count(), 30_000);
+            assert_eq!(b.motion.frame(29_999)[0], (29_999 % 997) as f64);
+        }
+        let lenient = ParseOptions { frame_count: FrameCount::FromData };
+        let more = long_capture(30_000, "\n").replace("Frames: 30000", "Frames: 7");
+        assert_eq!(same_either_way(more.as_bytes(), lenient).unwrap().motion.frame_count(), 30_000);
+    }
+
+    #[test]
+    fn the_first_error_in_the_file_is_reported_whichever_chunk_holds_it() {
+        let text = long_capture(30_000, "\r\n");
+        let lines: Vec<&str> = text.split("\r\n").collect();
+        let first_frame_line = lines.iter().position(|l| l.starts_with("0 -0.000000")).unwrap();
+        // Break a late frame and a later one: the late one is named, at its own line.
+        let mut broken = lines.clone();
+        let late = first_frame_line + 25_000;
+        broken[late] = "1 2 3 4 x 6 7 8 9";
+        broken[late + 3000] = "1 2";
+        let e = same_either_way(broken.join("\r\n").as_bytes(), ParseOptions::default()).unwrap_err();
+        assert_eq!((e.line, e.column, e.found.as_str()), (late + 1, 9, "`x`"));
+        // A `Frames:` count that ends before the broken frame is the first error instead.
+        let short = broken.join("\r\n").replace("Frames: 30000", "Frames: 100");
+        let e = same_either_way(short.as_bytes(), ParseOptions::default()).unwrap_err();
+        assert!(e.expected.starts_with("end of file after 100 frames"), "{e}");
+        let long = broken.join("\r\n").replace("Frames: 30000", "Frames: 30001");
+        let e = same_either_way(long.as_bytes(), ParseOptions::default()).unwrap_err();
+        assert_eq!(e.line, late + 1);
+    }
+
+    #[test]
+    fn unusual_bytes_in_frames_parse_as_before() {
+        // Vertical tabs and form feeds separate values for the lexer; the fast path leaves them to it.
+        let odd = MINIMAL.replace("4 5 6", "4\x0b5\x0c6").replace("-7 -8", "-7 {-8");
+        assert!(same_either_way(odd.as_bytes(), ParseOptions::default()).is_err());
+        let odd = MINIMAL.replace("4 5 6", "4\x0b5\x0c6");
+        assert_eq!(same_either_way(odd.as_bytes(), ParseOptions::default()).unwrap().motion.frame(0)[4], 5.0);
+        for cut in 0..MINIMAL.len() {
+            let _ = same_either_way(&MINIMAL.as_bytes()[..cut], ParseOptions::default());
+        }
+    }
+
+    /// Every real capture: the fast path reads exactly what the lexer reads (bit for bit), or
+    /// fails with the same error.
+    #[test]
+    fn both_frame_readers_agree_on_every_real_file() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let mut dirs = vec![root.join("fixtures/bvh")];
+        let shared = root.join("../shared/data/bvh");
+        if shared.is_dir() {
+            dirs.push(shared);
+        } else if std::env::var_os("MOCAPSIM_REQUIRE_SHARED").is_some() {
+            panic!("MOCAPSIM_REQUIRE_SHARED is set but {} does not exist", shared.display());
+        }
+        let mut files = 0;
+        while let Some(dir) = dirs.pop() {
+            for entry in std::fs::read_dir(&dir).unwrap() {
+                let path = entry.unwrap().path();
+                if path.is_dir() {
+                    dirs.push(path);
+                } else if path.extension().is_some_and(|e| e == "bvh") {
+                    let bytes = std::fs::read(&path).unwrap();
+                    for frame_count in [FrameCount::Strict, FrameCount::FromData] {
+                        let _ = same_either_way(&bytes, ParseOptions { frame_count });
+                    }
+                    files += 1;
+                }
+            }
+        }
+        assert!(files >= 3);
     }
 }
