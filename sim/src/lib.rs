@@ -41,6 +41,8 @@ pub mod setup;
 mod simulation;
 mod smoothing;
 mod space;
+mod step_plan;
+mod targets;
 pub mod torque;
 mod welford;
 mod world;

@@ -1,17 +1,23 @@
-//! The frame-by-frame simulation a game loop (or [`crate::run`]) drives.
+//! The frame-by-frame simulation a game loop (or [`crate::run`]) drives. Each step takes the
+//! next frame's targets ([`crate::targets`]), plans its substeps ([`crate::step_plan`]), asks
+//! the control law for each body's force and torque, steps the world and measures the error.
 
 use crate::body_plan::{BodyPlan, BodyShape};
 use crate::config::SimConfig;
-use crate::controller::{step_angular_velocity, BodyState, BodyTarget, Controller, StepTargets, MAX_STEP_ROTATION};
+use crate::controller::{BodyState, BodyTarget, Controller};
 use crate::metrics::{ErrorTracker, Metrics};
-use crate::scaled_motion::ScaledMotion;
-use crate::prepared::PreparedCapture;
-use crate::setup::{ConfigError, RunSetup, Substeps};
 use crate::physics_metrics::{PlausibilityTracker, WrenchTracker};
-use crate::torque::newton_euler::BodyNeed;
+use crate::prepared::PreparedCapture;
+use crate::setup::{ConfigError, RunSetup};
+use crate::step_plan::{StepPlan, StepRule};
+use crate::targets::Targets;
 use crate::torque::TorqueLaw;
-use crate::world::{InitialBody, PhysicsWorld};
-use glam::{DQuat, DVec3, Quat, Vec3};
+use crate::torque::newton_euler::BodyNeed;
+use crate::world::SkeletonWorld;
+use glam::{DQuat, DVec3, Vec3};
+
+/// Re-exported: a step takes one (`crate::simulation::JointFrame` stays the path run.rs uses).
+pub use crate::targets::JointFrame;
 
 /// The root is taken to have fallen when it is this far (m) from its target; the run stops.
 pub const FALL_DISTANCE: f64 = 0.5;
@@ -29,17 +35,6 @@ pub struct FramePhysics {
     pub joint_torques: Vec<f64>,
 }
 
-/// Frames whose targets accelerate beyond this (m/s², 10 g) get extra solver sweeps.
-pub const DEMANDING_ACCELERATION: f32 = 98.1;
-
-/// The fewest substeps a frame takes under the `torque` law with adaptive substeps: its links
-/// and ground contacts carry the figure's weight, which two sweeps a frame do not hold (on
-/// 02_01, 1–2 substeps let a stance foot's links part by 7 cm; 4 keep them within 3 mm).
-pub const TORQUE_MIN_SUBSTEPS: usize = 4;
-
-/// Frames needing more than this many substeps get extra solver sweeps too.
-pub const DEMANDING_SUBSTEPS: usize = 5;
-
 /// A body is taken to have flown apart when its reference point is this many figure heights
 /// from where the capture puts it…
 pub const DIVERGENCE_HEIGHTS: f64 = 5.0;
@@ -48,20 +43,6 @@ pub const DIVERGENCE_HEIGHTS: f64 = 5.0;
 /// figure; no body part comes near it, and Rapier's own velocity clamp would otherwise hide
 /// an exploding oscillation inside the distance bound).
 pub const DIVERGENCE_SPEED_HEIGHTS: f64 = 40.0;
-
-/// What the capture (or a live source) says about one frame, for every joint, in the file's
-/// units and axes.
-#[derive(Debug, Clone, Copy)]
-pub struct JointFrame<'a> {
-    /// World position of each joint.
-    pub positions: &'a [DVec3],
-    /// World orientation of each joint's frame; when absent, capsules aim along their bones
-    /// (no twist).
-    pub rotations: Option<&'a [DQuat]>,
-    /// Velocity of each joint (units/s), e.g. from a central difference; when absent, taken
-    /// from the previous frame by a backward difference.
-    pub velocities: Option<&'a [DVec3]>,
-}
 
 /// A body's simulated pose at one frame, in the file's units and axes.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -125,25 +106,18 @@ pub struct Simulation {
     setup: RunSetup,
     plan: BodyPlan,
     controller: Controller,
-    world: PhysicsWorld,
+    world: SkeletonWorld,
     names: Vec<String>,
     dt: f64,
     frame: usize,
-    prev: Vec<BodyTarget>,
-    current: Vec<BodyTarget>,
-    next: Vec<BodyTarget>,
-    /// Rest direction of each capsule in its body frame, and its first orientation, to aim
-    /// capsules when a source gives no rotations.
-    aim: Vec<(Vec3, Quat)>,
+    /// What the capture asks of each body around the coming step.
+    targets: Targets,
+    /// How each frame's substeps and solver sweeps are chosen.
+    step_rule: StepRule,
     tracker: ErrorTracker,
     sq_errors: Vec<f64>,
     diverged: Option<usize>,
     substeps_used: u64,
-    /// Under `pd` with velocity scales: the capture's pose with scaled joint turning, which the
-    /// targets then follow (see [`ScaledMotion`]); the parent of each joint.
-    scaled: Option<(ScaledMotion, Vec<Option<usize>>)>,
-    /// Simulation units per metre.
-    units_per_metre: f32,
     /// The `torque` law, when it runs.
     torque: Option<TorqueLaw>,
     /// External wrench, ground and joint torque statistics.
@@ -181,48 +155,8 @@ impl Simulation {
         let dt = rig.frame_time;
         let gravity = -setup.space.up_vector() * setup.gravity as f32;
         let controller = Controller::new(setup.params, gravity, dt as f32);
-        let aim: Vec<(Vec3, Quat)> = plan
-            .bodies
-            .iter()
-            .map(|b| match (b.shape, b.base) {
-                (BodyShape::Capsule { half, .. }, Some(base)) => {
-                    (half.normalize_or_zero(), start.rotations.map_or(Quat::IDENTITY, |r| r[base].as_quat()))
-                }
-                _ => (Vec3::ZERO, Quat::IDENTITY),
-            })
-            .collect();
-        let scaled = scales_turning(&setup).then(|| {
-            let mut motion = ScaledMotion::new(rig.parent.clone());
-            if let Some(r) = start.rotations {
-                motion.advance(start.positions, r, &vec![1.0; rig.joint_count()]);
-            }
-            (motion, rig.parent.clone())
-        });
-        let targeting = Targeting { setup: &setup, plan: &plan, aim: &aim, dt, scale_velocities: scaled.is_none() };
-        let n = plan.bodies.len();
-        let mut current = vec![BodyTarget::default(); n];
-        targeting.fill(&start, None, frame, &mut current);
-        let mut prev = vec![BodyTarget::default(); n];
-        match before {
-            Some(b) => targeting.fill(&b, None, frame.saturating_sub(1), &mut prev),
-            None => {
-                // Extrapolate one frame back at the starting velocity, without turning.
-                for (p, c) in prev.iter_mut().zip(&current) {
-                    *p = BodyTarget { com: c.com - c.velocity * dt as f32, ..*c };
-                }
-            }
-        }
-        let initial: Vec<InitialBody> = current
-            .iter()
-            .zip(&prev)
-            .map(|(c, p)| InitialBody {
-                com: c.com,
-                rotation: c.rotation,
-                velocity: c.scaled_velocity(),
-                angular_velocity: step_angular_velocity(p.rotation, c.rotation, dt as f32),
-            })
-            .collect();
-        let world = PhysicsWorld::new(&plan, &setup, &initial, dt as f32, controller.turns_bodies());
+        let targets = Targets::new(rig, &setup, &plan, start, before, frame);
+        let world = SkeletonWorld::new(&plan, &setup, &targets.initial_bodies(), dt as f32, controller.turns_bodies());
         let total_mass: f64 = (0..world.body_count()).map(|i| f64::from(world.mass(i))).sum();
         let torque = setup.torque.as_ref().map(|_| TorqueLaw::new(&plan, &setup, total_mass));
         let wrench = WrenchTracker::new(total_mass * setup.gravity, setup.figure_height, rig.joint_count(), torque.is_some());
@@ -243,16 +177,12 @@ impl Simulation {
             names: rig.names.clone(),
             dt,
             frame,
-            prev,
-            current,
-            next: vec![BodyTarget::default(); n],
-            aim,
+            targets,
+            step_rule: StepRule::new(&setup),
             tracker: ErrorTracker::new(rig.joint_count(), setup.metres_per_unit * 1000.0),
             sq_errors: vec![0.0; rig.joint_count()],
             diverged: None,
             substeps_used: 0,
-            scaled,
-            units_per_metre: (setup.space.scale / setup.metres_per_unit) as f32,
             setup,
             plan,
         })
@@ -264,16 +194,6 @@ impl Simulation {
         self.step_towards(next, next.positions)
     }
 
-    /// The turning scale of every joint at file frame `frame`: `Kvc` times the `Kv` of every
-    /// scaled body whose bone starts at the joint (a scaled root's own translation).
-    fn turning_scales(&self, parent: &[Option<usize>], frame: usize) -> Vec<f64> {
-        let mut s = vec![self.setup.params.kvc; parent.len()];
-        for scale in self.setup.scales.iter().filter(|sc| sc.frames.contains(&frame)) {
-            s[parent[scale.joint].unwrap_or(scale.joint)] *= scale.kv;
-        }
-        s
-    }
-
     /// Advances one frame towards the targets `next` and measures the error against `truth`
     /// (the capture's joint positions at that frame, when the targets were cleaned of a glitch).
     pub fn step_towards(&mut self, next: JointFrame<'_>, truth: &[DVec3]) -> Result<StepReport, Diverged> {
@@ -281,56 +201,21 @@ impl Simulation {
             return Err(Diverged { frame });
         }
         let frame = self.frame + 1;
-        if let (Some(rotations), Some((_, parent))) = (next.rotations, &self.scaled) {
-            let scales = self.turning_scales(parent, frame);
-            let (mut motion, parent) = self.scaled.take().expect("checked above");
-            motion.advance(next.positions, rotations, &scales);
-            let scaled = JointFrame { positions: &motion.positions, rotations: Some(&motion.rotations), velocities: None };
-            let report = self.advance(scaled, truth, frame);
-            self.scaled = Some((motion, parent));
-            return report;
-        }
-        self.advance(next, truth, frame)
+        self.targets.push(&self.setup, &self.plan, next, frame);
+        let window = self.targets.window();
+        let plan = self.step_rule.plan(window.largest_turn(&self.plan), window.peak_acceleration(self.dt));
+        self.substeps_used += plan.substeps as u64;
+        let k = plan.substeps as u32;
+        let controls = if self.torque.is_some() { self.torque_controls(k) } else { self.tracking_controls(k) };
+        self.apply_and_step(&controls, plan);
+        self.frame = frame;
+        self.targets.shift();
+        self.measure(truth)
     }
 
-    /// One step towards `next`'s targets, measured against `truth`.
-    fn advance(&mut self, next: JointFrame<'_>, truth: &[DVec3], frame: usize) -> Result<StepReport, Diverged> {
-        let targeting = Targeting { setup: &self.setup, plan: &self.plan, aim: &self.aim, dt: self.dt, scale_velocities: self.scaled.is_none() };
-        targeting.fill(&next, Some(&self.current), frame, &mut self.next);
-        if next.velocities.is_none() {
-            // A live source gives no velocities: now that frame f+1 is known, give frame f the
-            // central difference the controllers expect (the backward one lags half a frame).
-            let h2 = 2.0 * self.dt as f32;
-            for i in 0..self.plan.bodies.len() {
-                self.current[i].velocity = (self.next[i].com - self.prev[i].com) / h2;
-            }
-        }
-        let turn = self
-            .plan
-            .bodies
-            .iter()
-            .zip(self.current.iter().zip(&self.next))
-            .filter(|(b, _)| matches!(b.shape, BodyShape::Capsule { .. }))
-            .map(|(_, (c, n))| (n.rotation * c.rotation.inverse()).normalize().angle_between(Quat::IDENTITY))
-            .fold(0.0f32, f32::max);
-        let mut substeps = self.setup.substeps.for_rotation(turn);
-        if self.torque.is_some() && self.setup.substeps == Substeps::Adaptive {
-            // The links carry the whole weight under `torque`: fewer sweeps let them part.
-            substeps = substeps.max(TORQUE_MIN_SUBSTEPS);
-        }
-        // A target accelerating beyond 10 g is a violent frame (a kick's snap, or a capture's
-        // glitch): the links get extra solver sweeps to hold through it.
-        let h2 = (self.dt * self.dt) as f32;
-        let jerk = self
-            .prev
-            .iter()
-            .zip(self.current.iter().zip(&self.next))
-            .map(|(p, (c, n))| (n.com - 2.0 * c.com + p.com).length() / h2)
-            .fold(0.0f32, f32::max);
-        let demanding = substeps > DEMANDING_SUBSTEPS || jerk > DEMANDING_ACCELERATION * self.units_per_metre;
-        let k = substeps as u32;
-        self.substeps_used += substeps as u64;
-        let controls = if self.torque.is_some() { self.torque_controls(k) } else { self.tracking_controls(k) };
+    /// Gives each body its control, steps the world as `plan` says, and records the external
+    /// wrench and the ground's reaction over the step.
+    fn apply_and_step(&mut self, controls: &[(Vec3, Vec3)], plan: StepPlan) {
         let (momentum_before, com) = self.momentum_and_com();
         let (mut ext_force, mut ext_torque) = (DVec3::ZERO, DVec3::ZERO);
         for (i, (force, torque)) in controls.iter().enumerate() {
@@ -339,7 +224,7 @@ impl Simulation {
             ext_force += force.as_dvec3();
             ext_torque += torque.as_dvec3() + (x - com).cross(force.as_dvec3());
         }
-        self.world.step(substeps, demanding);
+        self.world.step(plan.substeps, plan.demanding);
         let (momentum_after, _) = self.momentum_and_com();
         let gravity = -self.setup.space.up_vector().as_dvec3() * self.setup.gravity;
         let ground = (momentum_after - momentum_before) / self.dt - gravity * self.total_mass - ext_force;
@@ -348,10 +233,6 @@ impl Simulation {
         self.physics.ground_force = ground;
         self.physics.external_force = ext_force;
         self.physics.external_torque = ext_torque;
-        self.frame = frame;
-        std::mem::swap(&mut self.prev, &mut self.current);
-        std::mem::swap(&mut self.current, &mut self.next);
-        self.measure(truth)
     }
 
     /// The `pd` and `paper` laws: a force and torque on each body towards its own target.
@@ -365,7 +246,7 @@ impl Simulation {
                     return (Vec3::ZERO, Vec3::ZERO);
                 }
                 let state = self.world.state(i);
-                let t = StepTargets { prev: &self.prev[i], current: &self.current[i], next: &self.next[i] };
+                let t = self.targets.window().step(i);
                 let force = self.controller.force(self.world.mass(i), &state, t, k);
                 let torque = match body.shape {
                     BodyShape::Capsule { .. } => self.world.inertia_times(i, self.controller.angular_acceleration(&state, t, k)),
@@ -381,9 +262,9 @@ impl Simulation {
     fn torque_controls(&mut self, k: u32) -> Vec<(Vec3, Vec3)> {
         let Some(law) = self.torque.as_ref() else { return Vec::new() };
         let gravity = -self.setup.space.up_vector() * self.setup.gravity as f32;
-        let targets = |i: usize| StepTargets { prev: &self.prev[i], current: &self.current[i], next: &self.next[i] };
+        let window = self.targets.window();
         // Each body's feed-forward angular acceleration and target angular velocity, once.
-        let feed_forward: Vec<(Vec3, Vec3)> = (0..self.plan.bodies.len()).map(|i| self.controller.angular_feed_forward(targets(i), k)).collect();
+        let feed_forward: Vec<(Vec3, Vec3)> = (0..self.plan.bodies.len()).map(|i| self.controller.angular_feed_forward(window.step(i), k)).collect();
         let needs: Vec<BodyNeed> = self
             .plan
             .bodies
@@ -396,7 +277,7 @@ impl Simulation {
                     // A limp body needs what holds it against gravity; its link applies no torque.
                     return BodyNeed { com: state.com.as_dvec3(), force: (-mass * gravity).as_dvec3(), torque: DVec3::ZERO };
                 }
-                let t = targets(i);
+                let t = window.step(i);
                 let force = self.controller.force(mass, &state, t, k);
                 // A link's motor carries the orientation feedback; a root has none, so its
                 // own law turns it.
@@ -419,15 +300,15 @@ impl Simulation {
             .collect();
         for (l, link) in self.plan.links.iter().enumerate() {
             let (p, c) = (link.parent, link.child);
-            let relative = (self.next[p].rotation.inverse() * self.next[c].rotation).normalize();
+            let relative = (window.next()[p].rotation.inverse() * window.next()[c].rotation).normalize();
             self.world.set_link_target(l, relative, feed_forward[c].1 - feed_forward[p].1);
         }
         let target_pose = |t: &[BodyTarget], i: usize| {
             let q = t[i].rotation.as_dquat();
             (t[i].com.as_dvec3() - q * self.plan.bodies[i].local_com().as_dvec3(), q)
         };
-        let now: Vec<(DVec3, DQuat)> = (0..poses.len()).map(|i| target_pose(&self.current, i)).collect();
-        let ahead: Vec<(DVec3, DQuat)> = (0..poses.len()).map(|i| target_pose(&self.next, i)).collect();
+        let now: Vec<(DVec3, DQuat)> = (0..poses.len()).map(|i| target_pose(window.current(), i)).collect();
+        let ahead: Vec<(DVec3, DQuat)> = (0..poses.len()).map(|i| target_pose(window.next(), i)).collect();
         let contacts = law.contact_points(&self.plan, &poses, &now, &ahead, self.dt);
         let step = law.step(&needs, &link_points, &contacts);
         self.physics.joint_torques.iter_mut().for_each(|t| *t = 0.0);
@@ -613,69 +494,4 @@ impl Simulation {
     pub fn total_mass(&self) -> f64 {
         self.total_mass
     }
-}
-
-/// What turning joint frames into body targets needs.
-struct Targeting<'a> {
-    setup: &'a RunSetup,
-    plan: &'a BodyPlan,
-    aim: &'a [(Vec3, Quat)],
-    dt: f64,
-    /// Scale target velocities by `Kvc·Kv` (the paper's Eq. 3); off when the pose itself is
-    /// scaled.
-    scale_velocities: bool,
-}
-
-impl Targeting<'_> {
-    /// Body targets for a joint frame at file frame `frame`; `previous` gives the frame before,
-    /// for backward-difference velocities when the source has none.
-    fn fill(&self, f: &JointFrame<'_>, previous: Option<&[BodyTarget]>, frame: usize, out: &mut [BodyTarget]) {
-        let space = &self.setup.space;
-        let kvc = self.setup.params.kvc;
-        for (i, b) in self.plan.bodies.iter().enumerate() {
-            let w = b.tip_weight();
-            let base = b.base.unwrap_or(b.joint);
-            let com = space.to_sim(f.positions[base] * (1.0 - w) + f.positions[b.joint] * w);
-            let raw_velocity = match f.velocities {
-                Some(v) => space.vector_to_sim(v[base] * (1.0 - w) + v[b.joint] * w),
-                None => previous.map_or(Vec3::ZERO, |p| (com - p[i].com) / self.dt as f32),
-            };
-            let scale = if self.scale_velocities { (kvc * self.setup.kv(b.joint, frame)) as f32 } else { 1.0 };
-            let rotation = match (f.rotations, b.base) {
-                (Some(r), Some(a)) => r[a].as_quat(),
-                (Some(r), None) => r[b.joint].as_quat(),
-                (None, Some(a)) => {
-                    let (rest, q0) = self.aim[i];
-                    let dir = (f.positions[b.joint] - f.positions[a]).as_vec3().normalize_or_zero();
-                    Quat::from_rotation_arc((q0 * rest).normalize_or_zero(), dir) * q0
-                }
-                (None, None) => Quat::IDENTITY,
-            };
-            let rotation = match (previous, b.shape) {
-                (Some(p), BodyShape::Capsule { half, .. }) => without_twist_flip(p[i].rotation, rotation, half),
-                _ => rotation,
-            };
-            out[i] = BodyTarget { com, velocity: raw_velocity, scale, rotation };
-        }
-    }
-}
-
-/// True when the `pd` (or `torque`) law runs with velocity scales, which it applies to the pose.
-fn scales_turning(setup: &RunSetup) -> bool {
-    setup.params.controller.tracks_pose() && (setup.params.kvc != 1.0 || setup.scales.iter().any(|s| s.kv != 1.0))
-}
-
-/// A capsule's target orientation at the next frame, without a twist flip: when the capture
-/// turns the bone's frame by more than [`MAX_STEP_ROTATION`] in one frame (CMU's finger bases
-/// flip their twist by ~180°), only the swing that moves the bone's direction is kept and the
-/// twist carries over from `previous`. The bone's direction, and so every reference point,
-/// is unchanged.
-fn without_twist_flip(previous: Quat, next: Quat, axis: Vec3) -> Quat {
-    let step = next * previous.inverse();
-    let angle = step.normalize().angle_between(Quat::IDENTITY);
-    if angle <= MAX_STEP_ROTATION || axis.length_squared() == 0.0 {
-        return next;
-    }
-    let axis = axis.normalize();
-    (Quat::from_rotation_arc(previous * axis, next * axis) * previous).normalize()
 }

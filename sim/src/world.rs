@@ -1,5 +1,6 @@
-//! The Rapier world for one run: bodies, ground and links built from a [`BodyPlan`], and the
-//! few operations the simulation loop needs (state, forces, one step, joint gaps).
+//! The Rapier world for one run: bodies, ground and links built from a [`BodyPlan`] into
+//! Rapier's own [`PhysicsWorld`], and the few operations the simulation loop needs (state,
+//! forces, one step, joint gaps) by body and link index.
 
 use crate::body_plan::{BodyPlan, BodyShape, BodySpec};
 use crate::controller::BodyState;
@@ -39,27 +40,20 @@ pub struct InitialBody {
     pub angular_velocity: Vec3,
 }
 
-/// All of Rapier's state for one run.
-pub struct PhysicsWorld {
-    gravity: Vector,
-    params: IntegrationParameters,
-    pipeline: PhysicsPipeline,
-    islands: IslandManager,
-    broad_phase: BroadPhaseBvh,
-    narrow_phase: NarrowPhase,
-    bodies: RigidBodySet,
-    colliders: ColliderSet,
-    impulse_joints: ImpulseJointSet,
-    multibody_joints: MultibodyJointSet,
-    soft_bodies: SoftBodySet,
-    ccd: CCDSolver,
+/// A skeleton in Rapier: the world holding its bodies, ground and links, and their handles in
+/// the order of the [`BodyPlan`].
+pub struct SkeletonWorld {
+    physics: PhysicsWorld,
+    /// Body `i` of the plan.
     handles: Vec<RigidBodyHandle>,
+    /// Link `k` of the plan.
     links: Vec<ImpulseJointHandle>,
 }
 
-impl std::fmt::Debug for PhysicsWorld {
+impl std::fmt::Debug for SkeletonWorld {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("PhysicsWorld").field("bodies", &self.handles.len()).field("links", &self.links.len()).finish()
+        // Rapier's world has no `Debug`; its size is what a reader needs.
+        f.debug_struct("SkeletonWorld").field("bodies", &self.handles.len()).field("links", &self.links.len()).finish()
     }
 }
 
@@ -82,10 +76,10 @@ fn collider(spec: &BodySpec) -> ColliderBuilder {
     }
 }
 
-impl PhysicsWorld {
+impl SkeletonWorld {
     /// Builds the world. `initial[i]` is body `i`'s starting state; `turns_bodies` says whether
     /// the controller commands torques (its bodies then have gyroscopic forces cancelled).
-    pub fn new(plan: &BodyPlan, setup: &RunSetup, initial: &[InitialBody], dt: f32, turns_bodies: bool) -> PhysicsWorld {
+    pub fn new(plan: &BodyPlan, setup: &RunSetup, initial: &[InitialBody], dt: f32, turns_bodies: bool) -> SkeletonWorld {
         // The `torque` law's feedback on each link's relative orientation runs in Rapier's
         // implicit joint motors (stable at the gains a stiff joint needs).
         let motors = setup.torque.is_some().then(|| {
@@ -108,22 +102,12 @@ impl PhysicsWorld {
             params.static_contact_softness.natural_frequency = TORQUE_GROUND_FREQUENCY;
             params.contact_softness.natural_frequency = TORQUE_GROUND_FREQUENCY;
         }
-        let mut w = PhysicsWorld {
+        let mut physics = PhysicsWorld {
             gravity: -up * setup.gravity as f32,
-            params,
-            pipeline: PhysicsPipeline::new(),
-            islands: IslandManager::new(),
-            broad_phase: BroadPhaseBvh::new(),
-            narrow_phase: NarrowPhase::new(),
-            bodies: RigidBodySet::new(),
-            colliders: ColliderSet::new(),
-            impulse_joints: ImpulseJointSet::new(),
-            multibody_joints: MultibodyJointSet::new(),
-            soft_bodies: SoftBodySet::new(),
-            ccd: CCDSolver::new(),
-            handles: Vec::with_capacity(plan.bodies.len()),
-            links: Vec::with_capacity(plan.links.len()),
+            integration_parameters: params,
+            ..PhysicsWorld::default()
         };
+        let mut handles = Vec::with_capacity(plan.bodies.len());
         for (spec, init) in plan.bodies.iter().zip(initial) {
             let origin = init.com - init.rotation * spec.local_com();
             let body = RigidBodyBuilder::dynamic()
@@ -135,17 +119,19 @@ impl PhysicsWorld {
                 .angular_damping(0.0)
                 .gyroscopic_forces_enabled(!(turns_bodies && spec.controlled))
                 .additional_mass_properties(mass_properties(spec));
-            let h = w.bodies.insert(body);
+            // The body first, then colliders only where it can touch the ground (of density 0:
+            // its mass is the plan's), rather than Rapier's one-collider `insert`.
+            let h = physics.insert_body(body);
             if let Some(ground) = setup.ground.filter(|_| spec.ground_contact) {
                 let c = collider(spec).density(0.0).friction(ground.friction).collision_groups(BODY_GROUPS);
-                w.colliders.insert_with_parent(c, h, &mut w.bodies);
+                physics.insert_collider(c, Some(h));
                 if let (Some(heel), BodyShape::Capsule { radius, .. }) = (spec.heel, spec.shape) {
                     let ball = ColliderBuilder::ball(radius).translation(heel).density(0.0).friction(ground.friction).collision_groups(BODY_GROUPS);
-                    w.colliders.insert_with_parent(ball, h, &mut w.bodies);
+                    physics.insert_collider(ball, Some(h));
                 }
             }
-            w.bodies[h].recompute_mass_properties_from_colliders(&w.colliders);
-            w.handles.push(h);
+            physics.bodies[h].recompute_mass_properties_from_colliders(&physics.colliders);
+            handles.push(h);
         }
         if let Some(ground) = setup.ground {
             let normal = ground.normal.normalize();
@@ -153,10 +139,11 @@ impl PhysicsWorld {
                 .translation(normal * ground.height)
                 .friction(ground.friction)
                 .collision_groups(GROUND_GROUPS);
-            w.colliders.insert(plane);
+            physics.insert_collider(plane, None);
         }
+        let mut links = Vec::with_capacity(plan.links.len());
         for link in &plan.links {
-            let (p, c) = (w.handles[link.parent], w.handles[link.child]);
+            let (p, c) = (handles[link.parent], handles[link.child]);
             let joint: GenericJoint = if link.fixed {
                 let relative = initial[link.parent].rotation.inverse() * initial[link.child].rotation;
                 FixedJointBuilder::new()
@@ -179,9 +166,9 @@ impl PhysicsWorld {
                 }
                 joint
             };
-            w.links.push(w.impulse_joints.insert(p, c, joint, true));
+            links.push(physics.insert_impulse_joint(p, c, joint));
         }
-        w
+        SkeletonWorld { physics, handles, links }
     }
 
     /// Number of bodies.
@@ -191,29 +178,29 @@ impl PhysicsWorld {
 
     /// Body `i`'s state.
     pub fn state(&self, i: usize) -> BodyState {
-        let b = &self.bodies[self.handles[i]];
+        let b = &self.physics.bodies[self.handles[i]];
         BodyState { com: b.center_of_mass(), velocity: b.linvel(), rotation: *b.rotation(), angular_velocity: b.angvel() }
     }
 
     /// Body `i`'s frame: origin and orientation.
     pub fn pose(&self, i: usize) -> Pose {
-        *self.bodies[self.handles[i]].position()
+        *self.physics.bodies[self.handles[i]].position()
     }
 
     /// Body `i`'s mass.
     pub fn mass(&self, i: usize) -> f32 {
-        self.bodies[self.handles[i]].mass()
+        self.physics.bodies[self.handles[i]].mass()
     }
 
     /// Body `i`'s world inertia applied to `v`.
     pub fn inertia_times(&self, i: usize, v: Vec3) -> Vec3 {
-        self.bodies[self.handles[i]].mass_properties().effective_angular_inertia() * v
+        self.physics.bodies[self.handles[i]].mass_properties().effective_angular_inertia() * v
     }
 
     /// Body `i`'s world inertia at its current orientation applied to `v` (Rapier refreshes
     /// its world inertia only at the start of a step; this one is never a step behind).
     pub fn current_inertia_times(&self, i: usize, v: Vec3) -> Vec3 {
-        let b = &self.bodies[self.handles[i]];
+        let b = &self.physics.bodies[self.handles[i]];
         let local = &b.mass_properties().local_mprops;
         let frame = *b.rotation() * local.principal_inertia_local_frame;
         frame * (local.principal_inertia() * (frame.inverse() * v))
@@ -221,7 +208,7 @@ impl PhysicsWorld {
 
     /// Sets the force and torque body `i` receives during the next step (and only then).
     pub fn set_control(&mut self, i: usize, force: Vec3, torque: Vec3) {
-        let b = &mut self.bodies[self.handles[i]];
+        let b = &mut self.physics.bodies[self.handles[i]];
         b.reset_forces(false);
         b.reset_torques(false);
         b.add_force(force, false);
@@ -230,30 +217,17 @@ impl PhysicsWorld {
 
     /// Advances one frame in `substeps` substeps, with extra solver sweeps when `demanding`.
     pub fn step(&mut self, substeps: usize, demanding: bool) {
-        self.params.num_solver_iterations = substeps;
-        self.params.num_internal_pgs_iterations = if demanding { PGS_ITERATIONS_DEMANDING } else { PGS_ITERATIONS };
-        self.pipeline.step(
-            self.gravity,
-            &self.params,
-            &mut self.islands,
-            &mut self.broad_phase,
-            &mut self.narrow_phase,
-            &mut self.bodies,
-            &mut self.colliders,
-            &mut self.impulse_joints,
-            &mut self.multibody_joints,
-            &mut self.soft_bodies,
-            &mut self.ccd,
-            &(),
-            &(),
-        );
+        let params = &mut self.physics.integration_parameters;
+        params.num_solver_iterations = substeps;
+        params.num_internal_pgs_iterations = if demanding { PGS_ITERATIONS_DEMANDING } else { PGS_ITERATIONS };
+        self.physics.step();
     }
 
     /// Distance between the two anchor points of link `k` (simulation units).
     pub fn link_gap(&self, k: usize) -> f32 {
-        let Some(j) = self.impulse_joints.get(self.links[k]) else { return 0.0 };
-        let a = self.bodies[j.body1()].position() * j.data.local_anchor1();
-        let b = self.bodies[j.body2()].position() * j.data.local_anchor2();
+        let Some(j) = self.physics.impulse_joints.get(self.links[k]) else { return 0.0 };
+        let a = self.physics.bodies[j.body1()].position() * j.data.local_anchor1();
+        let b = self.physics.bodies[j.body2()].position() * j.data.local_anchor2();
         a.distance(b)
     }
 
@@ -266,13 +240,13 @@ impl PhysicsWorld {
     /// parent's frame, turning at `angular_velocity` (world) relative to the parent.
     pub fn set_link_target(&mut self, k: usize, relative: Quat, angular_velocity: Vec3) {
         let parent_rotation = {
-            let Some(j) = self.impulse_joints.get(self.links[k]) else { return };
+            let Some(j) = self.physics.impulse_joints.get(self.links[k]) else { return };
             if j.data.motor_axes.is_empty() {
                 return;
             }
-            *self.bodies[j.body1()].rotation()
+            *self.physics.bodies[j.body1()].rotation()
         };
-        let Some(j) = self.impulse_joints.get_mut(self.links[k], false) else { return };
+        let Some(j) = self.physics.impulse_joints.get_mut(self.links[k], false) else { return };
         let anchor = j.data.local_frame1.translation;
         j.data.set_local_frame1(Pose::from_parts(anchor, relative));
         let basis = parent_rotation * relative;
@@ -286,13 +260,13 @@ impl PhysicsWorld {
 
     /// The world position of link `k`'s anchor on its child body (simulation units).
     pub fn link_point(&self, k: usize) -> Vec3 {
-        let Some(j) = self.impulse_joints.get(self.links[k]) else { return Vec3::ZERO };
-        self.bodies[j.body2()].position() * j.data.local_anchor2()
+        let Some(j) = self.physics.impulse_joints.get(self.links[k]) else { return Vec3::ZERO };
+        self.physics.bodies[j.body2()].position() * j.data.local_anchor2()
     }
 
-    /// The force and torque body `i` was set to receive (see [`PhysicsWorld::set_control`]).
+    /// The force and torque body `i` was set to receive (see [`SkeletonWorld::set_control`]).
     pub fn control(&self, i: usize) -> (Vec3, Vec3) {
-        let b = &self.bodies[self.handles[i]];
+        let b = &self.physics.bodies[self.handles[i]];
         (b.user_force(), b.user_torque())
     }
 }

@@ -1,0 +1,92 @@
+//! How each frame is stepped: the physics substeps it takes and whether the solver gets extra
+//! sweeps, from how far its targets turn and how hard they accelerate.
+
+use crate::setup::{RunSetup, Substeps};
+
+/// Frames whose targets accelerate beyond this (m/s², 10 g) get extra solver sweeps.
+pub const DEMANDING_ACCELERATION: f32 = 98.1;
+
+/// The fewest substeps a frame takes under the `torque` law with adaptive substeps: its links
+/// and ground contacts carry the figure's weight, which two sweeps a frame do not hold (on
+/// 02_01, 1–2 substeps let a stance foot's links part by 7 cm; 4 keep them within 3 mm).
+pub const TORQUE_MIN_SUBSTEPS: usize = 4;
+
+/// Frames needing more than this many substeps get extra solver sweeps too.
+pub const DEMANDING_SUBSTEPS: usize = 5;
+
+/// How one frame is stepped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct StepPlan {
+    /// Physics substeps over the frame.
+    pub substeps: usize,
+    /// Whether the solver takes extra sweeps (a violent frame the links must hold through).
+    pub demanding: bool,
+}
+
+/// The rule a run's frames are planned by, fixed by its setup.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct StepRule {
+    substeps: Substeps,
+    /// The fewest substeps a frame takes, when the law needs more than one.
+    fewest: Option<usize>,
+    /// [`DEMANDING_ACCELERATION`] in simulation units.
+    demanding_acceleration: f32,
+}
+
+impl StepRule {
+    /// The rule of a validated setup.
+    pub(crate) fn new(setup: &RunSetup) -> StepRule {
+        StepRule::with(setup.substeps, setup.torque.is_some(), (setup.space.scale / setup.metres_per_unit) as f32)
+    }
+
+    /// The rule for substeps `substeps`, under the `torque` law or not, simulating in
+    /// `units_per_metre` units.
+    fn with(substeps: Substeps, torque: bool, units_per_metre: f32) -> StepRule {
+        // The links carry the whole weight under `torque`: fewer sweeps let them part.
+        let fewest = (torque && substeps == Substeps::Adaptive).then_some(TORQUE_MIN_SUBSTEPS);
+        StepRule { substeps, fewest, demanding_acceleration: DEMANDING_ACCELERATION * units_per_metre }
+    }
+
+    /// The plan for a frame whose capsule targets turn by at most `turn` radians and whose
+    /// targets accelerate by at most `acceleration` (simulation units/s²).
+    pub(crate) fn plan(&self, turn: f32, acceleration: f32) -> StepPlan {
+        let substeps = self.substeps.for_rotation(turn);
+        let substeps = self.fewest.map_or(substeps, |f| substeps.max(f));
+        // A target accelerating beyond 10 g is a violent frame (a kick's snap, or a capture's
+        // glitch): the links get extra solver sweeps to hold through it.
+        let demanding = substeps > DEMANDING_SUBSTEPS || acceleration > self.demanding_acceleration;
+        StepPlan { substeps, demanding }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::setup::{MAX_SUBSTEPS, SUBSTEP_ROTATION};
+
+    #[test]
+    fn adaptive_substeps_follow_the_turn() {
+        let rule = StepRule::with(Substeps::Adaptive, false, 1.0);
+        assert_eq!(rule.plan(0.0, 0.0), StepPlan { substeps: 1, demanding: false });
+        assert_eq!(rule.plan(2.5 * SUBSTEP_ROTATION, 0.0).substeps, 3);
+        assert_eq!(rule.plan(1000.0, 0.0).substeps, MAX_SUBSTEPS);
+    }
+
+    #[test]
+    fn torque_takes_its_fewest_only_with_adaptive_substeps() {
+        assert_eq!(StepRule::with(Substeps::Adaptive, true, 1.0).plan(0.0, 0.0).substeps, TORQUE_MIN_SUBSTEPS);
+        assert_eq!(StepRule::with(Substeps::Fixed(2), true, 1.0).plan(0.0, 0.0).substeps, 2);
+        assert_eq!(StepRule::with(Substeps::Adaptive, false, 1.0).plan(0.0, 0.0).substeps, 1);
+    }
+
+    #[test]
+    fn many_substeps_or_a_hard_acceleration_make_a_frame_demanding() {
+        let fixed = |k| StepRule::with(Substeps::Fixed(k), false, 1.0).plan(0.0, 0.0).demanding;
+        assert!(!fixed(DEMANDING_SUBSTEPS));
+        assert!(fixed(DEMANDING_SUBSTEPS + 1));
+        // 10 g is 98.1 m/s², or 9810 units/s² when simulating in centimetres.
+        let centimetres = StepRule::with(Substeps::Fixed(1), false, 100.0);
+        assert!(!centimetres.plan(0.0, 9000.0).demanding);
+        assert!(centimetres.plan(0.0, 9900.0).demanding);
+    }
+}
