@@ -42,6 +42,8 @@ pub mod setup;
 mod simulation;
 mod smoothing;
 mod space;
+mod step_plan;
+mod targets;
 pub mod torque;
 mod validate;
 mod welford;
