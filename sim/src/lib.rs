@@ -8,7 +8,8 @@
 //!   `torque`: joint torques only, pushed by the ground ([`torque`]).
 //! - [`CentralDifference`]: the ∇(n) target velocities; [`Welford`]: the online statistics.
 //! - [`Simulation`]: one frame at a time, for game loops and live sources; [`run`]: a whole
-//!   capture.
+//!   capture; [`CaptureSource`]: a capture file read for runs, as every command and the viewer
+//!   read it.
 //!
 //! ```
 //! use mocapsim_bvh::{Capture, CaptureOptions};
@@ -29,6 +30,7 @@ pub mod controller;
 pub mod export;
 pub mod floor;
 pub mod forces;
+mod loaded;
 mod metrics;
 mod params;
 pub mod physics_metrics;
@@ -49,6 +51,7 @@ pub use body_plan::{BodyPlan, BodyShape, BodySpec, LinkSpec};
 pub use central_difference::{CentralDifference, ORDERS};
 pub use config::{BodyModel, ControlParams, ControllerKind, FloorFit, KvScale, SimConfig};
 pub use floor::FloorPlane;
+pub use loaded::{CaptureSource, LoadedCapture, SimulatedRun};
 pub use physics_metrics::{ContactMetrics, ExternalWrench, Plausibility, PlausibilityStats};
 pub use metrics::{ErrorTracker, Growth, JointMetrics, Metrics, Worst};
 pub use params::{ParamsError, TunedParams};

@@ -17,9 +17,12 @@
 //! kv = 1.2
 //! frames = [200, 600]
 //! "#;
-//! let config = mocapsim_sim::Scenario::parse(text, std::path::Path::new("zombie.toml")).unwrap();
-//! assert_eq!(config.kf, Some(24.1933));
-//! assert_eq!(config.scale[0].frames, Some([200, 600]));
+//! let scenario = mocapsim_sim::Scenario::parse(text, std::path::Path::new("zombie.toml")).unwrap();
+//! assert_eq!(scenario.config.kf, Some(24.1933));
+//! assert_eq!(scenario.config.scale[0].frames, Some([200, 600]));
+//! assert_eq!(scenario.label(), "zombie.toml: ");
+//! let saved = mocapsim_sim::Scenario::parse(&scenario.to_toml(), &scenario.path).unwrap();
+//! assert_eq!(saved, scenario);
 //! let err = mocapsim_sim::Scenario::parse("kff = 3", std::path::Path::new("typo.toml")).unwrap_err();
 //! assert!(err.to_string().contains("typo.toml") && err.to_string().contains("kff"));
 //! ```
@@ -57,19 +60,25 @@ pub enum ScenarioError {
     },
 }
 
-/// Loading and saving scenario files.
-#[derive(Debug, Clone, Copy)]
-pub struct Scenario;
+/// A scenario file read: the run's configuration, its `params` resolved, and the file it came
+/// from (which names it in messages).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// The file.
+    pub path: PathBuf,
+    /// The run's configuration.
+    pub config: SimConfig,
+}
 
 impl Scenario {
     /// Reads a scenario file and resolves its `params`.
-    pub fn load(path: &Path) -> Result<SimConfig, ScenarioError> {
+    pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
         let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io { path: path.to_path_buf(), source })?;
         Scenario::parse(&text, path)
     }
 
     /// Parses scenario text; `path` names it in errors and anchors a relative `params`.
-    pub fn parse(text: &str, path: &Path) -> Result<SimConfig, ScenarioError> {
+    pub fn parse(text: &str, path: &Path) -> Result<Scenario, ScenarioError> {
         let toml_err = |e: toml::de::Error| ScenarioError::Toml { path: path.to_path_buf(), message: e.to_string().trim_end().to_string() };
         let mut config: SimConfig = toml::from_str(text).map_err(toml_err)?;
         if let Some(params) = config.params.take() {
@@ -90,11 +99,16 @@ impl Scenario {
                 config.model = from_tuned.model;
             }
         }
-        Ok(config)
+        Ok(Scenario { path: path.to_path_buf(), config })
     }
 
-    /// The configuration as scenario TOML.
-    pub fn to_toml(config: &SimConfig) -> String {
-        toml::to_string(config).unwrap_or_else(|e| format!("# could not write the scenario: {e}\n"))
+    /// The prefix of messages about this scenario's settings (`zombie.toml: `).
+    pub fn label(&self) -> String {
+        format!("{}: ", self.path.display())
+    }
+
+    /// The scenario as TOML (its configuration; the path is only where it goes).
+    pub fn to_toml(&self) -> String {
+        toml::to_string(&self.config).unwrap_or_else(|e| format!("# could not write the scenario: {e}\n"))
     }
 }

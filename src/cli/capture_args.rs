@@ -1,7 +1,8 @@
-//! Flags shared by every command that reads a capture, and their conversion to
-//! [`CaptureOptions`].
+//! Flags shared by every command that reads a capture, and their conversion to the library's
+//! [`CaptureSource`].
 
 use mocapsim::bvh::{Capture, CaptureOptions, FrameCount, PositionChannels, TPosePolicy};
+use mocapsim::sim::CaptureSource;
 use std::path::PathBuf;
 
 use super::CliError;
@@ -15,6 +16,16 @@ pub enum PositionChannelsArg {
     Replace,
     /// The values are added to the OFFSET (three.js's loader).
     Add,
+}
+
+impl From<PositionChannelsArg> for PositionChannels {
+    fn from(p: PositionChannelsArg) -> Self {
+        match p {
+            PositionChannelsArg::Auto => PositionChannels::Auto,
+            PositionChannelsArg::Replace => PositionChannels::Replace,
+            PositionChannelsArg::Add => PositionChannels::Add,
+        }
+    }
 }
 
 /// What to do with a leading T-pose frame.
@@ -45,41 +56,31 @@ pub struct CaptureArgs {
     pub frames_from_data: bool,
 }
 
-impl CaptureArgs {
-    /// The position-channel rule given on the command line, if any.
-    pub fn position_channels(&self) -> Option<PositionChannels> {
-        self.position_channels.map(|p| match p {
-            PositionChannelsArg::Auto => PositionChannels::Auto,
-            PositionChannelsArg::Replace => PositionChannels::Replace,
-            PositionChannelsArg::Add => PositionChannels::Add,
-        })
-    }
-
-    /// The T-pose policy given on the command line, if any.
-    pub fn tpose(&self) -> Option<TPosePolicy> {
-        self.tpose.map(|t| match t {
+impl From<TPoseArg> for TPosePolicy {
+    fn from(t: TPoseArg) -> Self {
+        match t {
             TPoseArg::Auto => TPosePolicy::Auto,
             TPoseArg::Keep => TPosePolicy::Keep,
             TPoseArg::Drop => TPosePolicy::Drop,
-        })
+        }
     }
+}
 
-    /// The validated options these flags stand for, over `base` for what they leave unset.
-    pub fn options_over(&self, base: CaptureOptions) -> CaptureOptions {
-        CaptureOptions {
-            position_channels: self.position_channels().unwrap_or(base.position_channels),
-            tpose: self.tpose().unwrap_or(base.tpose),
+impl CaptureArgs {
+    /// The file with the reading options these flags set; the rest follow the run's
+    /// configuration.
+    pub fn source(&self) -> CaptureSource {
+        CaptureSource {
+            path: self.file.clone(),
+            position_channels: self.position_channels.map(Into::into),
+            tpose: self.tpose.map(Into::into),
             frame_count: if self.frames_from_data { FrameCount::FromData } else { FrameCount::Strict },
         }
     }
 
-    /// Reads and parses the capture with these flags over the defaults.
+    /// Reads and parses the capture with these flags over the defaults (for the commands that
+    /// run nothing).
     pub fn load(&self) -> Result<Capture, CliError> {
-        self.load_with(CaptureOptions::default())
-    }
-
-    /// Reads and parses the capture with these flags over `base`.
-    pub fn load_with(&self, base: CaptureOptions) -> Result<Capture, CliError> {
-        Ok(Capture::load(&self.file, self.options_over(base))?)
+        Ok(Capture::load(&self.file, self.source().options_over(CaptureOptions::default()))?)
     }
 }

@@ -2,13 +2,13 @@
 //! (the paper's Table 3).
 
 use super::capture_args::CaptureArgs;
-use super::numbers::exact;
-use super::positions_csv::csv_field;
-use super::simulate::{simulate_capture, Simulated};
+use super::csv_out::{write_csv, CsvRow};
+use super::numbers::Exact;
+use super::simulate::simulate_capture;
 use super::CliError;
 use mocapsim::output::{write_bytes, write_file, Overwrite};
 use mocapsim::sim::forces::{compare_runs, JointDiff};
-use mocapsim::sim::{Record, Scenario};
+use mocapsim::sim::{Record, Scenario, SimulatedRun};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -43,26 +43,38 @@ struct CompareDoc<'a> {
     joints: &'a [JointDiff],
 }
 
-fn simulate(args: &CompareArgs, scenario: &Path) -> Result<Simulated, CliError> {
-    let config = Scenario::load(scenario).map_err(|e| CliError::BadInput(e.to_string()))?;
-    simulate_capture(&args.capture, &config, Record { momenta: true, ..Record::default() }, &format!("{}: ", scenario.display()))
+/// One row of `--csv`: one joint's differences.
+#[derive(Serialize)]
+struct CompareRow<'a> {
+    joint: &'a str,
+    force_sq_diff: Exact,
+    torque_sq_diff: Exact,
+}
+
+impl CsvRow for CompareRow<'_> {
+    const HEADER: &'static str = "joint,force_sq_diff,torque_sq_diff";
+}
+
+fn simulate(args: &CompareArgs, scenario: &Path) -> Result<SimulatedRun, CliError> {
+    let scenario = Scenario::load(scenario).map_err(|e| CliError::BadInput(e.to_string()))?;
+    simulate_capture(&args.capture, &scenario.config, Record { momenta: true, ..Record::default() }, &scenario.label())
 }
 
 /// Runs `mocapsim compare`.
 pub fn run_compare(args: CompareArgs) -> Result<(), CliError> {
     let a = simulate(&args, &args.base)?;
     let b = simulate(&args, &args.other)?;
-    let dt = a.prepared.frame_time;
-    let diffs = compare_runs(&a.out, &b.out, &a.prepared.names, dt).map_err(CliError::BadInput)?;
-    let metres = a.out.info.unit_scale == a.out.info.metres_per_unit;
+    let dt = a.loaded.prepared.frame_time;
+    let diffs = compare_runs(&a.output, &b.output, &a.loaded.prepared.names, dt).map_err(CliError::BadInput)?;
+    let metres = a.output.info.unit_scale == a.output.info.metres_per_unit;
     let (force_unit, torque_unit) = if metres { ("N".to_string(), "N·m".to_string()) } else { ("kg·unit/s²".to_string(), "kg·unit²/s²".to_string()) };
-    let frames = a.out.momenta.len().min(b.out.momenta.len()).saturating_sub(1);
+    let frames = a.output.momenta.len().min(b.output.momenta.len()).saturating_sub(1);
     println!("{} vs {} on {} ({frames} frames; forces in {force_unit}, torques in {torque_unit})", args.base.display(), args.other.display(), args.capture.file.display());
     println!("{:<22} {:>16} {:>16}", "joint", "F̄² diff", "τ̄² diff");
     for d in &diffs {
         println!("{:<22} {:>16.6} {:>16.6}", d.name, d.force_sq_diff, d.torque_sq_diff);
     }
-    for (name, run) in [(&args.base, &a.out), (&args.other, &b.out)] {
+    for (name, run) in [(&args.base, &a.output), (&args.other, &b.output)] {
         if let Some(f) = run.metrics.diverged_at_frame {
             eprintln!("warning: {} diverged at frame {f}; compared over the frames before it", name.display());
         }
@@ -83,13 +95,20 @@ pub fn run_compare(args: CompareArgs) -> Result<(), CliError> {
         write_bytes(path, overwrite, &inputs, format!("{text}\n").as_bytes())?;
     }
     if let Some(path) = &args.csv {
-        write_file(path, overwrite, &inputs, |w| {
-            writeln!(w, "joint,force_sq_diff,torque_sq_diff")?;
-            for d in &diffs {
-                writeln!(w, "{},{},{}", csv_field(&d.name), exact(d.force_sq_diff), exact(d.torque_sq_diff))?;
-            }
-            Ok(())
-        })?;
+        let rows = diffs.iter().map(|d| CompareRow { joint: &d.name, force_sq_diff: Exact(d.force_sq_diff), torque_sq_diff: Exact(d.torque_sq_diff) });
+        write_file(path, overwrite, &inputs, |w| write_csv(w, rows))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cli::csv_out::serde_header;
+
+    #[test]
+    fn the_csv_header_is_the_row_fields() {
+        let row = CompareRow { joint: "", force_sq_diff: Exact(0.0), torque_sq_diff: Exact(0.0) };
+        assert_eq!(serde_header(row), CompareRow::HEADER);
+    }
 }

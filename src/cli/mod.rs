@@ -3,6 +3,7 @@
 
 mod capture_args;
 mod compare;
+mod csv_out;
 mod error;
 mod info;
 mod numbers;

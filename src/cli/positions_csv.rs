@@ -1,19 +1,24 @@
 //! The joint-positions CSV layout shared by `positions` and `simulate --positions-out`:
 //! `frame,time,joint,x,y,z`, one row per frame and joint, file frame numbers, BVH units.
 
-use super::numbers::exact;
+use super::csv_out::{write_csv, CsvRow};
+use super::numbers::Exact;
+use serde::Serialize;
 use std::io::{self, Write};
 
-/// The header line.
-pub const HEADER: &str = "frame,time,joint,x,y,z";
+/// One joint's position at one frame.
+#[derive(Serialize)]
+struct PositionRow<'a> {
+    frame: usize,
+    time: Exact,
+    joint: &'a str,
+    x: Exact,
+    y: Exact,
+    z: Exact,
+}
 
-/// Quotes a CSV field when it needs it.
-pub fn csv_field(s: &str) -> std::borrow::Cow<'_, str> {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\"")).into()
-    } else {
-        s.into()
-    }
+impl CsvRow for PositionRow<'_> {
+    const HEADER: &'static str = "frame,time,joint,x,y,z";
 }
 
 /// Writes the header and one row per (frame, joint).
@@ -23,13 +28,37 @@ pub fn write_positions_csv<'a, I>(w: &mut dyn Write, names: &[String], frames: I
 where
     I: IntoIterator<Item = (usize, f64, &'a [[f64; 3]])>,
 {
-    writeln!(w, "{HEADER}")?;
-    let quoted: Vec<_> = names.iter().map(|n| csv_field(n)).collect();
-    for (frame, time, positions) in frames {
-        let t = exact(time);
-        for (name, p) in quoted.iter().zip(positions) {
-            writeln!(w, "{frame},{t},{name},{},{},{}", exact(p[0]), exact(p[1]), exact(p[2]))?;
-        }
+    let rows = frames.into_iter().flat_map(|(frame, time, positions)| {
+        names.iter().zip(positions).map(move |(joint, p)| PositionRow {
+            frame,
+            time: Exact(time),
+            joint,
+            x: Exact(p[0]),
+            y: Exact(p[1]),
+            z: Exact(p[2]),
+        })
+    });
+    write_csv(w, rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cli::csv_out::serde_header;
+
+    #[test]
+    fn the_header_is_the_row_fields() {
+        let row = PositionRow { frame: 0, time: Exact(0.0), joint: "", x: Exact(0.0), y: Exact(0.0), z: Exact(0.0) };
+        assert_eq!(serde_header(row), PositionRow::HEADER);
     }
-    Ok(())
+
+    #[test]
+    fn one_row_per_frame_and_joint() {
+        let names = vec!["Hips".to_string(), "Left,Leg".to_string()];
+        let p = [[0.0, 1.5, -2.0], [1e-7, 2.0, 3.0]];
+        let mut out = Vec::new();
+        write_positions_csv(&mut out, &names, [(4, 0.5, &p[..])]).expect("written");
+        let text = String::from_utf8(out).expect("UTF-8");
+        assert_eq!(text, "frame,time,joint,x,y,z\n4,0.5,Hips,0,1.5,-2\n4,0.5,\"Left,Leg\",1e-7,2,3\n");
+    }
 }

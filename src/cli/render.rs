@@ -3,7 +3,6 @@
 
 use super::capture_args::CaptureArgs;
 use super::sim_args::SimArgs;
-use super::view::capture_source;
 use super::CliError;
 use mocapsim::output::{check_destination, Overwrite};
 use mocapsim::viewer::panels::{frame_indices, render_panels, PanelsError};
@@ -61,7 +60,7 @@ pub fn run_render(args: RenderArgs) -> Result<(), CliError> {
     let overwrite = Overwrite::if_forced(args.force);
     // Refused before the (slow) run; the file itself is written atomically at the end.
     check_destination(&args.out, overwrite, &inputs)?;
-    let backend = SimBackend::load(capture_source(&args.capture), &config).map_err(CliError::BadInput)?;
+    let backend = SimBackend::load(args.capture.source(), &config).map_err(CliError::BadInput)?;
     // Frames outside the capture are refused before the (slower) run.
     let motion = backend.current().map_err(CliError::Failed)?.prepared.file_frames();
     if let Some(&bad) = args.stills.iter().find(|f| !motion.contains(f)) {

@@ -151,7 +151,7 @@ impl SimArgs {
     /// The configuration these flags describe.
     pub fn config(&self) -> Result<SimConfig, CliError> {
         let mut config = match &self.scenario {
-            Some(path) => Scenario::load(path).map_err(|e| CliError::BadInput(e.to_string()))?,
+            Some(path) => Scenario::load(path).map_err(|e| CliError::BadInput(e.to_string()))?.config,
             None => SimConfig::default(),
         };
         if let Some(path) = &self.params {

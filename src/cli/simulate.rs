@@ -1,16 +1,18 @@
 //! `mocapsim simulate`: a capture in, a simulated copy out, with its error metrics.
 
 use super::capture_args::CaptureArgs;
-use super::numbers::exact;
-use super::positions_csv::{csv_field, write_positions_csv};
+use super::csv_out::{write_csv, CsvRow};
+use super::numbers::{exact, Exact};
+use super::positions_csv::write_positions_csv;
 use super::sim_args::SimArgs;
 use super::CliError;
-use mocapsim::bvh::{Capture, CaptureOptions};
 use mocapsim::sim::export::simulated_bvh;
 use mocapsim::output::{write_bytes, write_file, Overwrite};
 use mocapsim::plot::{LinePlot, Series};
-use mocapsim::sim::{run, MetricsDoc, PreparedCapture, Record, RunOutput, SimConfig};
+use mocapsim::sim::{MetricsDoc, PreparedCapture, Record, RunOutput, SimConfig, SimulatedRun};
+use serde::Serialize;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Arguments of `mocapsim simulate`.
@@ -48,24 +50,11 @@ pub struct SimulateArgs {
     pub json: bool,
 }
 
-/// A capture loaded, prepared and simulated.
-pub struct Simulated {
-    /// The capture as loaded.
-    pub capture: Capture,
-    /// Its forward kinematics.
-    pub prepared: PreparedCapture,
-    /// The run.
-    pub out: RunOutput,
-}
-
 /// Loads, prepares and simulates a capture for a configuration. `source` prefixes
 /// configuration errors (the scenario file).
-pub fn simulate_capture(capture: &CaptureArgs, config: &SimConfig, record: Record, source: &str) -> Result<Simulated, CliError> {
-    let base = CaptureOptions { position_channels: config.position_channels, tpose: config.tpose, ..CaptureOptions::default() };
-    let loaded = capture.load_with(base)?;
-    let prepared = PreparedCapture::new(&loaded).with_source(capture.file.display().to_string());
-    let out = run(&prepared, config, record).map_err(|e| CliError::BadInput(format!("{source}{e}")))?;
-    Ok(Simulated { capture: loaded, prepared, out })
+pub fn simulate_capture(capture: &CaptureArgs, config: &SimConfig, record: Record, source: &str) -> Result<SimulatedRun, CliError> {
+    let loaded = Arc::new(capture.source().load(config)?);
+    loaded.simulate(config, record, &|_| {}).map_err(|e| CliError::BadInput(format!("{source}{e}")))
 }
 
 fn print_table(out: &RunOutput, file: &Path) {
@@ -160,24 +149,42 @@ fn print_table(out: &RunOutput, file: &Path) {
     println!("wall time               {:.3} s", m.wall_seconds);
 }
 
+/// One row of `--trace`: one joint at one frame (the columns the README documents).
+#[derive(Serialize)]
+struct TraceRow<'a> {
+    frame: usize,
+    time: Exact,
+    joint: &'a str,
+    sq_err: Exact,
+    err_mm: Exact,
+    torque_nm: Exact,
+    grf_n: Exact,
+    external_force_n: Exact,
+}
+
+impl CsvRow for TraceRow<'_> {
+    const HEADER: &'static str = "frame,time,joint,sq_err,err_mm,torque_nm,grf_n,external_force_n";
+}
+
 fn write_trace(path: &Path, out: &RunOutput, prepared: &PreparedCapture, overwrite: Overwrite, inputs: &[&Path]) -> Result<(), CliError> {
     let mm = out.info.metres_per_unit * 1000.0;
-    let names: Vec<_> = prepared.names.iter().map(|n| csv_field(n).into_owned()).collect();
-    write_file(path, overwrite, inputs, |w| {
-        writeln!(w, "frame,time,joint,sq_err,err_mm,torque_nm,grf_n,external_force_n")?;
-        for (k, row) in out.trace.iter().enumerate() {
-            let frame = out.frames[k + 1];
-            let t = exact(frame as f64 * prepared.frame_time);
-            let physics = out.physics.get(k);
-            let grf = physics.map_or(0.0, |p| p.ground_force.length());
-            let ext = physics.map_or(0.0, |p| p.external_force.length());
-            for (j, (name, &e2)) in names.iter().zip(row).enumerate() {
-                let torque = physics.and_then(|p| p.joint_torques.get(j)).copied().unwrap_or(0.0);
-                writeln!(w, "{frame},{t},{name},{},{},{},{},{}", exact(f64::from(e2)), exact(f64::from(e2).sqrt() * mm), exact(torque), exact(grf), exact(ext))?;
-            }
-        }
-        Ok(())
-    })?;
+    let rows = out.trace.iter().enumerate().flat_map(|(k, row)| {
+        let frame = out.frames[k + 1];
+        let physics = out.physics.get(k);
+        let grf = physics.map_or(0.0, |p| p.ground_force.length());
+        let ext = physics.map_or(0.0, |p| p.external_force.length());
+        prepared.names.iter().zip(row).enumerate().map(move |(j, (joint, &e2))| TraceRow {
+            frame,
+            time: Exact(frame as f64 * prepared.frame_time),
+            joint,
+            sq_err: Exact(f64::from(e2)),
+            err_mm: Exact(f64::from(e2).sqrt() * mm),
+            torque_nm: Exact(physics.and_then(|p| p.joint_torques.get(j)).copied().unwrap_or(0.0)),
+            grf_n: Exact(grf),
+            external_force_n: Exact(ext),
+        })
+    });
+    write_file(path, overwrite, inputs, |w| write_csv(w, rows))?;
     Ok(())
 }
 
@@ -264,13 +271,14 @@ pub fn run_simulate(args: SimulateArgs) -> Result<(), CliError> {
     let overwrite = Overwrite::if_forced(args.force);
     let file = args.capture.file.clone();
     let inputs = args.sim.inputs(&file);
-    let Simulated { capture, prepared, mut out } = simulate_capture(&args.capture, &config, record, &args.sim.source())?;
-    out.metrics.wall_seconds = started.elapsed().as_secs_f64();
+    let mut run = simulate_capture(&args.capture, &config, record, &args.sim.source())?;
+    run.output.metrics.wall_seconds = started.elapsed().as_secs_f64();
+    let (out, capture, prepared) = (&run.output, &run.loaded.capture, &run.loaded.prepared);
     if let Some(path) = &args.trace {
-        write_trace(path, &out, &prepared, overwrite, &inputs)?;
+        write_trace(path, out, prepared, overwrite, &inputs)?;
     }
     if let Some(path) = &args.plot {
-        let plot = error_plot(&out, &prepared, &args.plot_joints, &file)?;
+        let plot = error_plot(out, prepared, &args.plot_joints, &file)?;
         let png = plot.to_png(1200, 600).map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
         write_bytes(path, overwrite, &inputs, &png)?;
     }
@@ -280,16 +288,16 @@ pub fn run_simulate(args: SimulateArgs) -> Result<(), CliError> {
         write_file(path, overwrite, &inputs, |w| write_positions_csv(w, &prepared.names, frames))?;
     }
     if let Some(path) = &args.out {
-        let bvh = simulated_bvh(&capture, &prepared, &out).map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
+        let bvh = simulated_bvh(capture, prepared, out).map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
         match OutFormat::of(path) {
             OutFormat::Bvh => write_file(path, overwrite, &inputs, |w| mocapsim::bvh::write_bvh(&bvh, w))?,
             format => {
-                let bytes = gltf_export(&bvh, &prepared, &out, &config, format).map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
+                let bytes = gltf_export(&bvh, prepared, out, &config, format).map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
                 write_bytes(path, overwrite, &inputs, &bytes)?;
             }
         }
     }
-    let doc = MetricsDoc::new(&out, file.display().to_string());
+    let doc = MetricsDoc::new(out, file.display().to_string());
     if let Some(path) = &args.metrics {
         let text = doc.to_json_pretty().map_err(|e| CliError::Failed(e.to_string()))?;
         write_bytes(path, overwrite, &inputs, format!("{text}\n").as_bytes())?;
@@ -297,10 +305,23 @@ pub fn run_simulate(args: SimulateArgs) -> Result<(), CliError> {
     if args.json {
         println!("{}", doc.to_json_pretty().map_err(|e| CliError::Failed(e.to_string()))?);
     } else {
-        print_table(&out, &file);
+        print_table(out, &file);
     }
     match out.metrics.diverged_at_frame {
         Some(f) => Err(CliError::Diverged(format!("the simulation diverged at frame {f}"))),
         None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cli::csv_out::serde_header;
+
+    #[test]
+    fn the_trace_header_is_the_row_fields() {
+        let e = Exact(0.0);
+        let row = TraceRow { frame: 0, time: e, joint: "", sq_err: e, err_mm: e, torque_nm: e, grf_n: e, external_force_n: e };
+        assert_eq!(serde_header(row), TraceRow::HEADER);
     }
 }

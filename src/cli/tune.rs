@@ -1,14 +1,14 @@
 //! `mocapsim tune`: the paper's Algorithm 1 (or Nelder–Mead) over one or more captures.
 
 use super::capture_args::{PositionChannelsArg, TPoseArg};
-use super::numbers::exact;
+use super::csv_out::{write_csv, CsvRow};
+use super::numbers::{exact, Exact};
 use super::sim_args::SimArgs;
 use super::CliError;
 use indicatif::{ProgressBar, ProgressStyle};
-use mocapsim::bvh::{Capture, CaptureOptions, FrameCount};
 use mocapsim::output::{write_bytes, write_file, Overwrite};
 use mocapsim::plot::{LinePlot, Series};
-use mocapsim::sim::PreparedCapture;
+use mocapsim::sim::{CaptureSource, PreparedCapture};
 use mocapsim::tune::{tune, Control, Evaluation, Failure, Method, TuneConfig, TuneOutcome};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -130,52 +130,64 @@ fn candidate(e: &Evaluation) -> CandidateDoc {
 }
 
 fn load_captures(args: &TuneArgs, config: &mocapsim::sim::SimConfig) -> Result<Vec<PreparedCapture>, CliError> {
-    let options = CaptureOptions {
-        position_channels: args.position_channels.map_or(config.position_channels, |p| match p {
-            PositionChannelsArg::Auto => mocapsim::bvh::PositionChannels::Auto,
-            PositionChannelsArg::Replace => mocapsim::bvh::PositionChannels::Replace,
-            PositionChannelsArg::Add => mocapsim::bvh::PositionChannels::Add,
-        }),
-        tpose: args.tpose.map_or(config.tpose, |t| match t {
-            TPoseArg::Auto => mocapsim::bvh::TPosePolicy::Auto,
-            TPoseArg::Keep => mocapsim::bvh::TPosePolicy::Keep,
-            TPoseArg::Drop => mocapsim::bvh::TPosePolicy::Drop,
-        }),
-        frame_count: FrameCount::Strict,
-    };
     args.files
         .iter()
-        .map(|f| Ok(PreparedCapture::new(&Capture::load(f, options)?).with_source(f.display().to_string())))
+        .map(|f| {
+            let source = CaptureSource {
+                position_channels: args.position_channels.map(Into::into),
+                tpose: args.tpose.map(Into::into),
+                ..CaptureSource::new(f)
+            };
+            Ok(source.load(config)?.prepared)
+        })
         .collect()
 }
 
+/// One row of `--log`: one evaluated candidate.
+#[derive(Serialize)]
+struct PointRow {
+    method: &'static str,
+    index: usize,
+    run: usize,
+    kf: Exact,
+    kvc: Exact,
+    order: usize,
+    mean_sq_err: Option<Exact>,
+    var: Exact,
+    status: &'static str,
+    failed_file: Option<usize>,
+    failed_frame: Option<usize>,
+}
+
+impl CsvRow for PointRow {
+    const HEADER: &'static str = "method,index,run,kf,kvc,order,mean_sq_err,var,status,failed_file,failed_frame";
+}
+
+fn point_row(method: Method, e: &Evaluation) -> PointRow {
+    let (status, failed_file, failed_frame) = match &e.failure {
+        None => ("ok", None, None),
+        Some(Failure::Diverged { file, frame }) => ("diverged", Some(*file), Some(*frame)),
+        Some(Failure::Fell { file, frame }) => ("fell", Some(*file), Some(*frame)),
+        Some(Failure::Invalid { .. }) => ("invalid", None, None),
+    };
+    PointRow {
+        method: method.name(),
+        index: e.index,
+        run: e.run,
+        kf: Exact(e.candidate.kf),
+        kvc: Exact(e.candidate.kvc),
+        order: e.candidate.order,
+        mean_sq_err: e.mean_sq_err.map(Exact),
+        var: Exact(e.var),
+        status,
+        failed_file,
+        failed_frame,
+    }
+}
+
 fn write_log(path: &Path, outcomes: &[(Method, &TuneOutcome)], overwrite: Overwrite, inputs: &[&Path]) -> Result<(), CliError> {
-    write_file(path, overwrite, inputs, |w| {
-        writeln!(w, "method,index,run,kf,kvc,order,mean_sq_err,var,status,failed_file,failed_frame")?;
-        for (method, outcome) in outcomes {
-            for e in &outcome.evaluations {
-                let (status, file, frame) = match &e.failure {
-                    None => ("ok", String::new(), String::new()),
-                    Some(Failure::Diverged { file, frame }) => ("diverged", file.to_string(), frame.to_string()),
-                    Some(Failure::Fell { file, frame }) => ("fell", file.to_string(), frame.to_string()),
-                    Some(Failure::Invalid { .. }) => ("invalid", String::new(), String::new()),
-                };
-                let err = e.mean_sq_err.map(exact).unwrap_or_default();
-                writeln!(
-                    w,
-                    "{},{},{},{},{},{},{err},{},{status},{file},{frame}",
-                    method.name(),
-                    e.index,
-                    e.run,
-                    exact(e.candidate.kf),
-                    exact(e.candidate.kvc),
-                    e.candidate.order,
-                    exact(e.var)
-                )?;
-            }
-        }
-        Ok(())
-    })?;
+    let rows = outcomes.iter().flat_map(|(method, outcome)| outcome.evaluations.iter().map(|e| point_row(*method, e)));
+    write_file(path, overwrite, inputs, |w| write_csv(w, rows))?;
     Ok(())
 }
 
@@ -339,4 +351,17 @@ pub fn run_tune(args: TuneArgs) -> Result<(), CliError> {
         return Err(CliError::Interrupted("stopped by Ctrl-C; the best result so far was written".into()));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cli::csv_out::serde_header;
+
+    #[test]
+    fn the_log_header_is_the_row_fields() {
+        let e = Exact(0.0);
+        let row = PointRow { method: "", index: 0, run: 0, kf: e, kvc: e, order: 3, mean_sq_err: None, var: e, status: "", failed_file: None, failed_frame: None };
+        assert_eq!(serde_header(row), PointRow::HEADER);
+    }
 }

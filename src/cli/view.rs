@@ -4,7 +4,7 @@ use super::capture_args::CaptureArgs;
 use super::sim_args::SimArgs;
 use super::CliError;
 use mocapsim::output::check_destination;
-use mocapsim::viewer::{run_viewer_with, CaptureSource, ScreenshotRequest, SimBackend, ViewerOptions};
+use mocapsim::viewer::{run_viewer_with, ScreenshotRequest, SimBackend, ViewerOptions};
 use mocapsim::output::Overwrite;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -28,16 +28,6 @@ pub struct ViewArgs {
     pub force: bool,
 }
 
-/// Where the capture comes from, with the reading flags that override the configuration.
-pub fn capture_source(args: &CaptureArgs) -> CaptureSource {
-    CaptureSource {
-        path: args.file.clone(),
-        position_channels: args.position_channels(),
-        tpose: args.tpose(),
-        frame_count: args.options_over(Default::default()).frame_count,
-    }
-}
-
 fn screenshot(args: &ViewArgs) -> Result<Option<ScreenshotRequest>, CliError> {
     let Some(path) = &args.screenshot_out else { return Ok(None) };
     let secs = args.screenshot_after.unwrap_or(3.0);
@@ -54,7 +44,7 @@ fn screenshot(args: &ViewArgs) -> Result<Option<ScreenshotRequest>, CliError> {
 pub fn run_view(args: ViewArgs) -> Result<(), CliError> {
     let config = args.sim.config()?;
     let screenshot = screenshot(&args)?;
-    let backend = SimBackend::load(capture_source(&args.capture), &config).map_err(CliError::BadInput)?;
+    let backend = SimBackend::load(args.capture.source(), &config).map_err(CliError::BadInput)?;
     let name = args.capture.file.file_name().map_or_else(|| args.capture.file.display().to_string(), |n| n.to_string_lossy().into_owned());
     let options = ViewerOptions { title: format!("mocapsim — {name}"), screenshot };
     run_viewer_with(Box::new(backend), config, options).map_err(CliError::Failed)

@@ -23,6 +23,6 @@ pub mod worker;
 pub use app::{ScreenshotRequest, ViewerOptions, run_viewer, run_viewer_with};
 pub use backend::{Backend, CaptureInfo};
 pub use camera::OrbitCamera;
-pub use playback::{BodyShape, Playback};
+pub use playback::{PlacedShape, Playback};
 pub use render::{RenderError, SceneFrame, SceneRenderer, render_stills};
 pub use sim_backend::{CaptureSource, SimBackend};

@@ -2,7 +2,7 @@
 
 use glam::Vec3;
 
-use crate::playback::BodyShape;
+use crate::playback::PlacedShape;
 
 /// A half-line `origin + t * dir`, `t >= 0`; `dir` is unit length.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -75,7 +75,7 @@ pub fn ray_capsule(ray: &Ray, a: Vec3, b: Vec3, radius: f32) -> Option<f32> {
 }
 
 /// Nearest body hit by `ray`: `(body index, distance)`.
-pub fn pick_body(ray: &Ray, bodies: &[BodyShape]) -> Option<(usize, f32)> {
+pub fn pick_body(ray: &Ray, bodies: &[PlacedShape]) -> Option<(usize, f32)> {
     bodies
         .iter()
         .enumerate()
@@ -96,7 +96,7 @@ pub fn pick_joint(ray: &Ray, joints: &[Vec3], radius: f32) -> Option<(usize, f32
 }
 
 /// Nearest of bodies and ghost joints.
-pub fn pick(ray: &Ray, bodies: &[BodyShape], joints: &[Vec3], joint_radius: f32) -> Option<Hit> {
+pub fn pick(ray: &Ray, bodies: &[PlacedShape], joints: &[Vec3], joint_radius: f32) -> Option<Hit> {
     let body = pick_body(ray, bodies);
     let joint = pick_joint(ray, joints, joint_radius);
     match (body, joint) {
@@ -151,11 +151,11 @@ mod tests {
     #[test]
     fn nearest_body_wins() {
         let bodies = [
-            BodyShape::Sphere {
+            PlacedShape::Sphere {
                 center: Vec3::new(0.0, 0.0, -5.0),
                 radius: 1.0,
             },
-            BodyShape::Capsule {
+            PlacedShape::Capsule {
                 a: Vec3::new(-1.0, 0.0, -2.0),
                 b: Vec3::new(1.0, 0.0, -2.0),
                 radius: 0.2,

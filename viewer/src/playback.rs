@@ -21,7 +21,7 @@ pub struct Playback {
     /// `[frame][joint]` mocap joint positions.
     pub ghost: Vec<Vec<Vec3>>,
     /// `[frame][body]` simulated bodies.
-    pub bodies: Vec<Vec<BodyShape>>,
+    pub bodies: Vec<Vec<PlacedShape>>,
     /// Joint selected when body `i` is clicked.
     pub body_joint: Vec<usize>,
     /// `[frame][joint]` squared position error (BVH units²).
@@ -34,9 +34,10 @@ pub struct Playback {
     pub forces: Option<RunForces>,
 }
 
-/// One simulated rigid body's collision shape at one frame.
+/// One simulated rigid body's collision shape placed where the body is at one frame, in render
+/// space (the simulator's [`mocapsim_sim::BodyShape`] is the same shape in the body's own frame).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum BodyShape {
+pub enum PlacedShape {
     /// A sphere.
     Sphere {
         /// Centre.
@@ -55,12 +56,12 @@ pub enum BodyShape {
     },
 }
 
-impl BodyShape {
+impl PlacedShape {
     /// The shape as a capsule segment (a sphere is a capsule with `a == b`).
     pub fn segment(&self) -> (Vec3, Vec3, f32) {
         match *self {
-            BodyShape::Sphere { center, radius } => (center, center, radius),
-            BodyShape::Capsule { a, b, radius } => (a, b, radius),
+            PlacedShape::Sphere { center, radius } => (center, center, radius),
+            PlacedShape::Capsule { a, b, radius } => (a, b, radius),
         }
     }
 
@@ -180,7 +181,7 @@ mod tests {
             bones: vec![(0, 1)],
             ghost: vec![vec![Vec3::ZERO, Vec3::Y]; 3],
             bodies: vec![
-                vec![BodyShape::Capsule {
+                vec![PlacedShape::Capsule {
                     a: Vec3::ZERO,
                     b: Vec3::Y,
                     radius: 0.1

@@ -6,7 +6,7 @@ mod support;
 use glam::Vec3;
 use image::RgbaImage;
 use mocapsim_viewer::camera::OrbitCamera;
-use mocapsim_viewer::playback::BodyShape;
+use mocapsim_viewer::playback::PlacedShape;
 use mocapsim_viewer::render::{Headless, RenderError, SceneFrame, render_stills, render_stills_on};
 use support::chain_backend::{ChainBackend, default_settings};
 
@@ -75,17 +75,17 @@ fn synthetic(offset: f32) -> SceneFrame {
     SceneFrame {
         camera: OrbitCamera::default(),
         bodies: vec![
-            BodyShape::Capsule {
+            PlacedShape::Capsule {
                 a: Vec3::new(offset, 0.2, 0.0),
                 b: Vec3::new(offset, 1.0, 0.0),
                 radius: 0.12,
             },
-            BodyShape::Capsule {
+            PlacedShape::Capsule {
                 a: Vec3::new(offset, 1.0, 0.0),
                 b: Vec3::new(offset + 0.3, 1.5, 0.0),
                 radius: 0.1,
             },
-            BodyShape::Sphere {
+            PlacedShape::Sphere {
                 center: Vec3::new(offset + 0.3, 1.7, 0.0),
                 radius: 0.15,
             },
@@ -177,15 +177,15 @@ fn nearer_body_hides_farther_one_whatever_the_order() {
         distance: 4.0,
         fov_y: 0.8,
     };
-    let near = BodyShape::Sphere {
+    let near = PlacedShape::Sphere {
         center: Vec3::new(0.0, 0.0, 1.0),
         radius: 0.3,
     };
-    let far = BodyShape::Sphere {
+    let far = PlacedShape::Sphere {
         center: Vec3::new(0.0, 0.0, -1.0),
         radius: 1.0,
     };
-    let make = |bodies: Vec<BodyShape>, body_joint: Vec<usize>| SceneFrame {
+    let make = |bodies: Vec<PlacedShape>, body_joint: Vec<usize>| SceneFrame {
         camera,
         bodies,
         body_joint,
@@ -267,7 +267,7 @@ fn ghost_inside_a_body_still_shows_through() {
     };
     let with_ghost = SceneFrame {
         camera,
-        bodies: vec![BodyShape::Sphere {
+        bodies: vec![PlacedShape::Sphere {
             center: Vec3::ZERO,
             radius: 0.5,
         }],

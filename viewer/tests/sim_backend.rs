@@ -2,7 +2,7 @@
 
 use mocapsim_sim::{BodyModel, SimConfig};
 use mocapsim_viewer::backend::Backend;
-use mocapsim_viewer::playback::BodyShape;
+use mocapsim_viewer::playback::PlacedShape;
 use mocapsim_viewer::settings;
 use mocapsim_viewer::sim_backend::{CaptureSource, SimBackend};
 
@@ -46,7 +46,7 @@ fn playback_is_a_y_up_metre_figure_standing_on_the_ground() {
             assert!(radius > 0.0 && radius < 0.3, "radius {radius} m");
             let near = a.distance(joint).min(end.distance(joint));
             assert!(near < 0.25, "frame {frame} body {b} is {near} m from its joint");
-            capsules += usize::from(matches!(body, BodyShape::Capsule { .. }));
+            capsules += usize::from(matches!(body, PlacedShape::Capsule { .. }));
         }
     }
     assert!(capsules > 0, "the constrained model has capsules");
@@ -61,7 +61,7 @@ fn settings_change_the_run() {
     let base = backend.simulate(&SimConfig::default(), &|_| {}).expect("simulate");
     let independent = SimConfig { model: BodyModel::Independent, ..SimConfig::default() };
     let spheres = backend.simulate(&independent, &|_| {}).expect("simulate");
-    assert!(spheres.bodies[0].iter().all(|b| matches!(b, BodyShape::Sphere { .. })));
+    assert!(spheres.bodies[0].iter().all(|b| matches!(b, PlacedShape::Sphere { .. })));
     let mut loose = SimConfig::default();
     settings::set_controlled(&mut loose, "LeftHand", false);
     let other = backend.simulate(&loose, &|_| {}).expect("simulate");

@@ -74,8 +74,9 @@ pub struct TorqueLaw {
     target_speed: f64,
 }
 
-/// A body's frame: origin and orientation (simulation coordinates).
-pub type Pose = (DVec3, glam::DQuat);
+/// A body's transform: origin and orientation (simulation coordinates). One body's, not a
+/// whole skeleton's like [`mocapsim_bvh::Pose`].
+pub type BodyTransform = (DVec3, glam::DQuat);
 
 impl TorqueLaw {
     /// The law for `plan` under `setup`, for a figure of `total_mass` (simulation units).
@@ -117,9 +118,9 @@ impl TorqueLaw {
     /// A point counts only where the capture's pose stands there too (see
     /// [`TARGET_CONTACT_HEIGHT`]): `targets[i]` and `next_targets[i]` are body `i`'s target
     /// poses at this frame and the next, `dt` the frame time.
-    pub fn contact_points(&self, plan: &BodyPlan, poses: &[Pose], targets: &[Pose], next_targets: &[Pose], dt: f64) -> Vec<ContactPoint> {
+    pub fn contact_points(&self, plan: &BodyPlan, poses: &[BodyTransform], targets: &[BodyTransform], next_targets: &[BodyTransform], dt: f64) -> Vec<ContactPoint> {
         let Some(g) = self.ground else { return Vec::new() };
-        let at = |pose: &Pose, end: DVec3| pose.0 + pose.1 * end;
+        let at = |pose: &BodyTransform, end: DVec3| pose.0 + pose.1 * end;
         let mut out = Vec::new();
         for (i, b) in plan.bodies.iter().enumerate().filter(|(_, b)| b.ground_contact) {
             let (origin, rotation) = poses[i];

@@ -4,7 +4,7 @@ use glam::Vec3;
 
 use crate::camera::OrbitCamera;
 use crate::forces::Arrow;
-use crate::playback::{BodyShape, Playback};
+use crate::playback::{PlacedShape, Playback};
 
 /// Radius of a ghost joint sphere, metres (also used for picking ghost joints).
 pub const GHOST_JOINT_RADIUS: f32 = 0.035;
@@ -17,7 +17,7 @@ pub struct SceneFrame {
     /// Camera to render from.
     pub camera: OrbitCamera,
     /// Simulated bodies, drawn opaque.
-    pub bodies: Vec<BodyShape>,
+    pub bodies: Vec<PlacedShape>,
     /// Joint each body belongs to (for highlighting); may be shorter than `bodies`.
     pub body_joint: Vec<usize>,
     /// Mocap joint positions, drawn as translucent spheres.

@@ -404,17 +404,17 @@ fn make_pipeline(
 mod tests {
     use super::*;
     use crate::camera::OrbitCamera;
-    use crate::playback::BodyShape;
+    use crate::playback::PlacedShape;
 
     fn frame() -> SceneFrame {
         SceneFrame {
             camera: OrbitCamera::default(),
             bodies: vec![
-                BodyShape::Sphere {
+                PlacedShape::Sphere {
                     center: Vec3::ZERO,
                     radius: 0.1,
                 },
-                BodyShape::Sphere {
+                PlacedShape::Sphere {
                     center: Vec3::NAN,
                     radius: 0.1,
                 },

@@ -6,7 +6,7 @@ use mocapsim_sim::{BodyPose, ControllerKind, PreparedCapture, RunOutput};
 
 use super::space::RenderSpace;
 use crate::forces::{FrameForces, RunForces, feet_anchor};
-use crate::playback::{BodyShape, Playback};
+use crate::playback::{PlacedShape, Playback};
 
 /// Builds the playback of `out`, a run of `prepared` recorded with `trace` and `poses`.
 pub fn playback_from_run(prepared: &PreparedCapture, out: &RunOutput, space: &RenderSpace) -> Result<Playback, String> {
@@ -116,13 +116,13 @@ pub fn run_forces(prepared: &PreparedCapture, out: &RunOutput, space: &RenderSpa
 
 /// One body's collision shape in render space: a sphere when it has no half-bone vector, else
 /// the capsule between `origin ± rotation · half`.
-pub fn body_shape(pose: &BodyPose, space: &RenderSpace) -> BodyShape {
+pub fn body_shape(pose: &BodyPose, space: &RenderSpace) -> PlacedShape {
     let radius = space.length(pose.radius);
     if pose.half == DVec3::ZERO {
-        BodyShape::Sphere { center: space.point(pose.origin), radius }
+        PlacedShape::Sphere { center: space.point(pose.origin), radius }
     } else {
         let half = pose.rotation * pose.half;
-        BodyShape::Capsule { a: space.point(pose.origin - half), b: space.point(pose.origin + half), radius }
+        PlacedShape::Capsule { a: space.point(pose.origin - half), b: space.point(pose.origin + half), radius }
     }
 }
 
@@ -143,7 +143,7 @@ mod tests {
             half: DVec3::new(1.0, 0.0, 0.0),
             radius: 0.2,
         };
-        let BodyShape::Capsule { a, b, radius } = body_shape(&pose, &space) else {
+        let PlacedShape::Capsule { a, b, radius } = body_shape(&pose, &space) else {
             panic!("expected a capsule");
         };
         // Rotated half = +Y (file) = -Z (render); origin (0,0,2) file = (0,1,0) render at 0.5 m/unit.
@@ -153,7 +153,7 @@ mod tests {
         let sphere = BodyPose { half: DVec3::ZERO, base: None, ..pose };
         assert_eq!(
             body_shape(&sphere, &space),
-            BodyShape::Sphere { center: Vec3::new(0.0, 1.0, 0.0), radius: 0.1 }
+            PlacedShape::Sphere { center: Vec3::new(0.0, 1.0, 0.0), radius: 0.1 }
         );
     }
 }

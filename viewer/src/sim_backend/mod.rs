@@ -10,13 +10,14 @@
 mod convert;
 mod space;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::{Arc, Mutex};
 
-use mocapsim_bvh::{Capture, CaptureOptions, FrameCount, PositionChannels, TPosePolicy, UpAxis, write_bvh};
+use mocapsim_bvh::{UpAxis, write_bvh};
 use mocapsim_output::{Overwrite, write_bytes, write_file};
 use mocapsim_sim::export::simulated_bvh;
-use mocapsim_sim::{MetricsDoc, PreparedCapture, Record, RunOutput, Scenario, SimConfig, run_with_progress};
+pub use mocapsim_sim::{CaptureSource, LoadedCapture, SimulatedRun};
+use mocapsim_sim::{MetricsDoc, PreparedCapture, Record, RunOutput, Scenario, SimConfig};
 
 use crate::backend::{Backend, CaptureInfo};
 use crate::playback::Playback;
@@ -27,75 +28,17 @@ pub use space::RenderSpace;
 /// trace) the per-frame forces of the force arrows and plot.
 pub const RECORD: Record = Record { trace: true, poses: true, momenta: false };
 
-/// Where the capture comes from and how to read it. Options left `None` follow the
-/// configuration (its `position_channels` and `tpose`), as `mocapsim simulate` does.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CaptureSource {
-    /// The BVH file.
-    pub path: PathBuf,
-    /// Position-channel rule that overrides the configuration's.
-    pub position_channels: Option<PositionChannels>,
-    /// T-pose policy that overrides the configuration's.
-    pub tpose: Option<TPosePolicy>,
-    /// How to treat a `Frames:` header that disagrees with the data.
-    pub frame_count: FrameCount,
-}
-
-impl CaptureSource {
-    /// The file read with the configuration's options and no overrides.
-    pub fn new(path: impl Into<PathBuf>) -> CaptureSource {
-        CaptureSource { path: path.into(), position_channels: None, tpose: None, frame_count: FrameCount::Strict }
-    }
-
-    /// The options to read the capture with under `config`.
-    pub fn options(&self, config: &SimConfig) -> CaptureOptions {
-        CaptureOptions {
-            position_channels: self.position_channels.unwrap_or(config.position_channels),
-            tpose: self.tpose.unwrap_or(config.tpose),
-            frame_count: self.frame_count,
-        }
-    }
-}
-
-/// A capture read with one set of options, prepared for simulation.
-pub struct LoadedCapture {
-    /// The options it was read with.
-    pub options: CaptureOptions,
-    /// The parsed file.
-    pub capture: Capture,
-    /// Its forward kinematics.
-    pub prepared: PreparedCapture,
-}
-
-impl LoadedCapture {
-    fn load(source: &CaptureSource, options: CaptureOptions) -> Result<LoadedCapture, String> {
-        let capture = Capture::load(&source.path, options).map_err(|e| e.to_string())?;
-        let prepared = PreparedCapture::new(&capture).with_source(source.path.display().to_string());
-        Ok(LoadedCapture { options, capture, prepared })
-    }
-}
-
-/// A finished run and what it ran on.
-pub struct Simulated {
-    /// The configuration it ran with.
-    pub config: SimConfig,
-    /// The capture it ran on.
-    pub loaded: Arc<LoadedCapture>,
-    /// The run.
-    pub output: Arc<RunOutput>,
-}
-
 /// The viewer's backend on the real simulator.
 pub struct SimBackend {
     source: CaptureSource,
     loaded: Mutex<Arc<LoadedCapture>>,
-    last: Mutex<Option<Arc<Simulated>>>,
+    last: Mutex<Option<Arc<SimulatedRun>>>,
 }
 
 impl SimBackend {
     /// Reads and prepares the capture with the options `config` implies.
     pub fn load(source: CaptureSource, config: &SimConfig) -> Result<SimBackend, String> {
-        let loaded = LoadedCapture::load(&source, source.options(config))?;
+        let loaded = source.load(config).map_err(|e| e.to_string())?;
         Ok(SimBackend { source, loaded: Mutex::new(Arc::new(loaded)), last: Mutex::new(None) })
     }
 
@@ -115,27 +58,29 @@ impl SimBackend {
         let options = self.source.options(config);
         let mut loaded = self.loaded.lock().map_err(|_| poisoned())?;
         if loaded.options != options {
-            *loaded = Arc::new(LoadedCapture::load(&self.source, options)?);
+            *loaded = Arc::new(self.source.load_with(options).map_err(|e| e.to_string())?);
         }
         Ok(Arc::clone(&loaded))
     }
 
     /// Simulates under `config`, or returns the last run if it had the same configuration.
-    pub fn simulated(&self, config: &SimConfig) -> Result<Arc<Simulated>, String> {
+    pub fn simulated(&self, config: &SimConfig) -> Result<Arc<SimulatedRun>, String> {
         self.simulated_with_progress(config, &|_| {})
     }
 
     /// [`Self::simulated`], reporting the fraction of frames simulated to `progress`.
-    pub fn simulated_with_progress(&self, config: &SimConfig, progress: &dyn Fn(f32)) -> Result<Arc<Simulated>, String> {
+    pub fn simulated_with_progress(
+        &self,
+        config: &SimConfig,
+        progress: &dyn Fn(f32),
+    ) -> Result<Arc<SimulatedRun>, String> {
         if let Some(last) = self.last.lock().map_err(|_| poisoned())?.as_ref()
             && last.config == *config
         {
             return Ok(Arc::clone(last));
         }
         let loaded = self.capture_for(config)?;
-        let output = run_with_progress(&loaded.prepared, config, RECORD, progress).map_err(|e| e.to_string())?;
-        let simulated =
-            Arc::new(Simulated { config: config.clone(), loaded, output: Arc::new(output) });
+        let simulated = Arc::new(loaded.simulate(config, RECORD, progress).map_err(|e| e.to_string())?);
         *self.last.lock().map_err(|_| poisoned())? = Some(Arc::clone(&simulated));
         Ok(simulated)
     }
@@ -213,10 +158,11 @@ impl Backend for SimBackend {
     }
 
     fn load_scenario(&self, path: &Path) -> Result<SimConfig, String> {
-        Scenario::load(path).map_err(|e| e.to_string())
+        Scenario::load(path).map(|s| s.config).map_err(|e| e.to_string())
     }
 
     fn save_scenario(&self, s: &SimConfig, path: &Path) -> Result<(), String> {
-        write_bytes(path, Overwrite::Allow, &self.inputs(), Scenario::to_toml(s).as_bytes()).map_err(|e| e.to_string())
+        let toml = Scenario { path: path.to_path_buf(), config: s.clone() }.to_toml();
+        write_bytes(path, Overwrite::Allow, &self.inputs(), toml.as_bytes()).map_err(|e| e.to_string())
     }
 }

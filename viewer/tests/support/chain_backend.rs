@@ -15,7 +15,7 @@ use glam::Vec3;
 use mocapsim_output::{Overwrite, write_bytes};
 use mocapsim_sim::{BodyModel, ControllerKind, Scenario, SimConfig};
 use mocapsim_viewer::backend::{Backend, CaptureInfo};
-use mocapsim_viewer::playback::{BodyShape, Playback};
+use mocapsim_viewer::playback::{PlacedShape, Playback};
 use mocapsim_viewer::settings;
 
 /// Number of links in the chain.
@@ -109,15 +109,15 @@ impl ChainBackend {
                 .collect();
             let g = chain(&mocap, t);
             let b = chain(&sim, t);
-            let mut shapes: Vec<BodyShape> = b
+            let mut shapes: Vec<PlacedShape> = b
                 .windows(2)
-                .map(|w| BodyShape::Capsule {
+                .map(|w| PlacedShape::Capsule {
                     a: w[0],
                     b: w[1],
                     radius: 0.05,
                 })
                 .collect();
-            shapes.push(BodyShape::Sphere {
+            shapes.push(PlacedShape::Sphere {
                 center: b[LINKS],
                 radius: 0.09,
             });
@@ -190,10 +190,11 @@ impl Backend for ChainBackend {
     }
 
     fn load_scenario(&self, path: &Path) -> Result<SimConfig, String> {
-        Scenario::load(path).map_err(|e| e.to_string())
+        Scenario::load(path).map(|s| s.config).map_err(|e| e.to_string())
     }
 
     fn save_scenario(&self, s: &SimConfig, path: &Path) -> Result<(), String> {
-        write_bytes(path, Overwrite::Allow, &[], Scenario::to_toml(s).as_bytes()).map_err(|e| e.to_string())
+        let toml = Scenario { path: path.to_path_buf(), config: s.clone() }.to_toml();
+        write_bytes(path, Overwrite::Allow, &[], toml.as_bytes()).map_err(|e| e.to_string())
     }
 }
