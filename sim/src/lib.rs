@@ -8,7 +8,8 @@
 //!   `torque`: joint torques only, pushed by the ground ([`torque`]).
 //! - [`CentralDifference`]: the ∇(n) target velocities; [`Welford`]: the online statistics.
 //! - [`Simulation`]: one frame at a time, for game loops and live sources; [`run`]: a whole
-//!   capture.
+//!   capture; [`CaptureSource`]: a capture file read for runs, as every command and the viewer
+//!   read it.
 //!
 //! ```
 //! use mocapsim_bvh::{Capture, CaptureOptions};
@@ -30,6 +31,7 @@ pub mod cuts;
 pub mod export;
 pub mod floor;
 pub mod forces;
+mod loaded;
 mod metrics;
 mod params;
 pub mod physics_metrics;
@@ -53,6 +55,7 @@ pub use body_plan::{BodyPlan, BodyShape, BodySpec, LinkSpec};
 pub use central_difference::{is_valid_order, valid_orders, CentralDifference, ORDERS};
 pub use config::{critical_kp, BodyModel, ControlParams, ControllerKind, FloorFit, KvScale, SimConfig};
 pub use floor::FloorPlane;
+pub use loaded::{CaptureSource, LoadedCapture, SimulatedRun};
 pub use physics_metrics::{ContactMetrics, ExternalWrench, Plausibility, PlausibilityStats};
 pub use metrics::{ErrorTracker, Growth, JointMetrics, Metrics, Worst};
 pub use params::{ParamsError, TunedCandidate, TunedMethod, TunedParams};

@@ -2,13 +2,13 @@
 //! (the paper's Table 3).
 
 use super::capture_args::CaptureArgs;
-use super::numbers::exact;
-use super::positions_csv::csv_field;
-use super::simulate::{simulate_capture, Simulated};
+use super::csv_out::{write_csv, CsvRow};
+use super::numbers::Exact;
+use super::simulate::simulate_capture;
 use super::CliError;
 use mocapsim::output::{write_bytes, write_file, Overwrite};
 use mocapsim::sim::forces::{compare_runs, JointDiff};
-use mocapsim::sim::{LengthUnit, Record, Scenario, SimConfig};
+use mocapsim::sim::{LengthUnit, Record, Scenario, SimulatedRun};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -43,35 +43,47 @@ struct CompareDoc<'a> {
     joints: &'a [JointDiff],
 }
 
-/// A scenario's configuration, checked before any capture is read.
-fn scenario_config(scenario: &Path) -> Result<SimConfig, CliError> {
-    let config = Scenario::load(scenario).map_err(|e| CliError::BadInput(e.to_string()))?;
-    config.validate().map_err(|e| CliError::BadInput(format!("{}: {e}", scenario.display())))?;
-    Ok(config)
+/// One row of `--csv`: one joint's differences.
+#[derive(Serialize)]
+struct CompareRow<'a> {
+    joint: &'a str,
+    force_sq_diff: Exact,
+    torque_sq_diff: Exact,
 }
 
-fn simulate(args: &CompareArgs, scenario: &Path, config: &SimConfig) -> Result<Simulated, CliError> {
-    simulate_capture(&args.capture, config, Record { momenta: true, ..Record::default() }, &format!("{}: ", scenario.display()))
+impl CsvRow for CompareRow<'_> {
+    const HEADER: &'static str = "joint,force_sq_diff,torque_sq_diff";
+}
+
+/// A scenario file, its settings checked before any capture is read.
+fn load_scenario(path: &Path) -> Result<Scenario, CliError> {
+    let scenario = Scenario::load(path).map_err(|e| CliError::BadInput(e.to_string()))?;
+    scenario.config.validate().map_err(|e| CliError::BadInput(format!("{}{e}", scenario.label())))?;
+    Ok(scenario)
+}
+
+fn simulate(args: &CompareArgs, scenario: &Scenario) -> Result<SimulatedRun, CliError> {
+    simulate_capture(&args.capture, &scenario.config, Record { momenta: true, ..Record::default() }, &scenario.label())
 }
 
 /// Runs `mocapsim compare`.
 pub fn run_compare(args: CompareArgs) -> Result<(), CliError> {
-    let configs = [scenario_config(&args.base)?, scenario_config(&args.other)?];
-    let a = simulate(&args, &args.base, &configs[0])?;
-    let b = simulate(&args, &args.other, &configs[1])?;
-    let dt = a.prepared.frame_time;
-    let diffs = compare_runs(&a.out, &b.out, &a.prepared.names, dt).map_err(CliError::BadInput)?;
-    let (force_unit, torque_unit) = match a.out.info.length_unit {
+    let scenarios = [load_scenario(&args.base)?, load_scenario(&args.other)?];
+    let a = simulate(&args, &scenarios[0])?;
+    let b = simulate(&args, &scenarios[1])?;
+    let dt = a.loaded.prepared.frame_time;
+    let diffs = compare_runs(&a.output, &b.output, &a.loaded.prepared.names, dt).map_err(CliError::BadInput)?;
+    let (force_unit, torque_unit) = match a.output.info.length_unit {
         LengthUnit::Metre => ("N".to_string(), "N·m".to_string()),
         LengthUnit::BvhUnit => ("kg·unit/s²".to_string(), "kg·unit²/s²".to_string()),
     };
-    let frames = a.out.momenta.len().min(b.out.momenta.len()).saturating_sub(1);
+    let frames = a.output.momenta.len().min(b.output.momenta.len()).saturating_sub(1);
     println!("{} vs {} on {} ({frames} frames; forces in {force_unit}, torques in {torque_unit})", args.base.display(), args.other.display(), args.capture.file.display());
     println!("{:<22} {:>16} {:>16}", "joint", "F̄² diff", "τ̄² diff");
     for d in &diffs {
         println!("{:<22} {:>16.6} {:>16.6}", d.name, d.force_sq_diff, d.torque_sq_diff);
     }
-    for (name, run) in [(&args.base, &a.out), (&args.other, &b.out)] {
+    for (name, run) in [(&args.base, &a.output), (&args.other, &b.output)] {
         if let Some(f) = run.metrics.diverged_at_frame {
             eprintln!("warning: {} diverged at frame {f}; compared over the frames before it", name.display());
         }
@@ -92,13 +104,20 @@ pub fn run_compare(args: CompareArgs) -> Result<(), CliError> {
         write_bytes(path, overwrite, &inputs, format!("{text}\n").as_bytes())?;
     }
     if let Some(path) = &args.csv {
-        write_file(path, overwrite, &inputs, |w| {
-            writeln!(w, "joint,force_sq_diff,torque_sq_diff")?;
-            for d in &diffs {
-                writeln!(w, "{},{},{}", csv_field(&d.name), exact(d.force_sq_diff), exact(d.torque_sq_diff))?;
-            }
-            Ok(())
-        })?;
+        let rows = diffs.iter().map(|d| CompareRow { joint: &d.name, force_sq_diff: Exact(d.force_sq_diff), torque_sq_diff: Exact(d.torque_sq_diff) });
+        write_file(path, overwrite, &inputs, |w| write_csv(w, rows))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cli::csv_out::serde_header;
+
+    #[test]
+    fn the_csv_header_is_the_row_fields() {
+        let row = CompareRow { joint: "", force_sq_diff: Exact(0.0), torque_sq_diff: Exact(0.0) };
+        assert_eq!(serde_header(row), CompareRow::HEADER);
+    }
 }

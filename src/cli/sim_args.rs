@@ -167,7 +167,7 @@ impl SimArgs {
     /// The configuration these flags describe, checked by [`SimConfig::validate`].
     pub fn config(&self) -> Result<SimConfig, CliError> {
         let mut config = match &self.scenario {
-            Some(path) => Scenario::load(path).map_err(|e| CliError::BadInput(e.to_string()))?,
+            Some(path) => Scenario::load(path).map_err(|e| CliError::BadInput(e.to_string()))?.config,
             None => SimConfig::default(),
         };
         if let Some(path) = &self.params {
