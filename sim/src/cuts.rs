@@ -67,4 +67,15 @@ mod tests {
         let first = glitched.first_frame;
         assert_eq!(find_cuts(&glitched, 0..glitched.frame_count(), 100.0), vec![20 - first, 22 - first]);
     }
+
+    #[test]
+    fn a_run_puts_the_bodies_back_at_each_cut_instead_of_diverging() {
+        let glitched = walk(40, &[20, 21]);
+        let out = crate::run(&glitched, &crate::SimConfig::default(), crate::Record::default()).unwrap();
+        // File frame numbers: the root turns away at 20 and back at 22.
+        assert_eq!(out.metrics.cuts, vec![20, 22]);
+        assert!(!out.metrics.diverged);
+        let clean = crate::run(&walk(40, &[]), &crate::SimConfig::default(), crate::Record::default()).unwrap();
+        assert!(clean.metrics.cuts.is_empty());
+    }
 }

@@ -80,6 +80,11 @@ pub struct Metrics {
     /// runs go on (their bodies are held up, so it is a tracking lag).
     #[serde(default)]
     pub fell_at_frame: Option<usize>,
+    /// File frames of the capture's cuts (joints jumping far beyond its own motion, see
+    /// [`crate::cuts`]), where the bodies were put back on the target; their link gaps are
+    /// left out of `max_joint_gap_mm`.
+    #[serde(default)]
+    pub cuts: Vec<usize>,
     /// The external force and torque the controller applied ("hand of god"): every body's
     /// for `pd` and `paper`, the root's residual for `torque`.
     #[serde(default)]
@@ -185,6 +190,7 @@ impl ErrorTracker {
             diverged: diverged_at.is_some(),
             diverged_at_frame: diverged_at,
             fell_at_frame: None,
+            cuts: Vec::new(),
             external_wrench: ExternalWrench::default(),
             contact: ContactMetrics::default(),
             plausibility: None,

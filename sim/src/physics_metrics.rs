@@ -135,6 +135,12 @@ impl PlausibilityTracker {
         self.capture.push(capture, &self.floor, &self.feet, self.units_per_m);
     }
 
+    /// A cut in the motion: the next frame's foot moves are not counted as skating.
+    pub fn cut(&mut self) {
+        self.sim.previous = None;
+        self.capture.previous = None;
+    }
+
     /// The measures so far.
     pub fn finish(&self) -> Plausibility {
         let mm = 1000.0 / self.units_per_m;

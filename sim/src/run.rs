@@ -2,6 +2,7 @@
 //! frame, and what the caller asked to record.
 
 use crate::config::{BodyModel, ControllerKind, SimConfig};
+use crate::cuts::find_cuts;
 use crate::metrics::Metrics;
 use crate::prepared::PreparedCapture;
 use crate::setup::{ConfigError, LengthUnit, RunSetup, Substeps};
@@ -126,15 +127,21 @@ impl TargetSource<'_> {
     }
 }
 
-/// Joint velocities (units/s) by the setup's central difference, for every motion frame.
-fn joint_velocities(source: &TargetSource<'_>, setup: &RunSetup) -> Vec<DVec3> {
+/// Joint velocities (units/s) by the setup's central difference, for every motion frame. A
+/// cut (see [`crate::cuts`]) splits the capture into clips, each differenced on its own: no
+/// velocity reaches across a jump.
+fn joint_velocities(source: &TargetSource<'_>, setup: &RunSetup, cuts: &[usize]) -> Vec<DVec3> {
     let n = source.capture.joint_count();
     let frames = source.capture.frame_count();
     let dt = source.capture.frame_time;
     let mut v = Vec::with_capacity(frames * n);
-    for k in 0..frames {
-        for j in 0..n {
-            v.push(setup.difference.derivative_with(frames, dt, k, |i| source.positions(i)[j]));
+    let bounds: Vec<usize> = std::iter::once(0).chain(cuts.iter().copied()).chain(std::iter::once(frames)).collect();
+    for clip in bounds.windows(2) {
+        let (start, len) = (clip[0], clip[1] - clip[0]);
+        for k in 0..len {
+            for j in 0..n {
+                v.push(setup.difference.derivative_with(len, dt, k, |i| source.positions(start + i)[j]));
+            }
         }
     }
     v
@@ -142,7 +149,9 @@ fn joint_velocities(source: &TargetSource<'_>, setup: &RunSetup) -> Vec<DVec3> {
 
 /// Simulates `capture` under `config` from the first to the last frame of its range.
 ///
-/// Stops early (with `metrics.diverged`) when the bodies fly apart.
+/// Stops early (with `metrics.diverged`) when the bodies fly apart. At a cut in the capture
+/// (a frame its joints jump into, see [`crate::cuts`]) the bodies are put back on the target,
+/// and `metrics.cuts` lists the frame.
 ///
 /// ```
 /// use mocapsim_bvh::{Capture, CaptureOptions};
@@ -167,7 +176,8 @@ pub fn run_with_progress(capture: &PreparedCapture, config: &SimConfig, record: 
     // against the capture itself.
     let smoothed = setup.torque.as_ref().filter(|t| t.smoothing > 0.0).map(|t| SmoothedMotion::new(capture, t.smoothing));
     let source = TargetSource { capture, smoothed: smoothed.as_ref() };
-    let velocities = joint_velocities(&source, &setup);
+    let cuts = find_cuts(capture, setup.frames.clone(), capture.figure_height());
+    let velocities = joint_velocities(&source, &setup, &cuts);
     let n = capture.joint_count();
     let frame = |k: usize| JointFrame {
         positions: source.positions(k),
@@ -206,7 +216,13 @@ pub fn run_with_progress(capture: &PreparedCapture, config: &SimConfig, record: 
         if (k - range.start) % report_every == 0 {
             progress((k - range.start) as f32 / total as f32);
         }
-        let Ok(report) = sim.step_towards(frame(k), capture.positions(k)) else {
+        // At a cut no body can follow the jump: the bodies are put back on the target.
+        let next = if cuts.binary_search(&k).is_ok() {
+            sim.restart_at(frame(k), capture.positions(k))
+        } else {
+            sim.step_towards(frame(k), capture.positions(k))
+        };
+        let Ok(report) = next else {
             break;
         };
         out.frames.push(sim.frame());

@@ -132,6 +132,8 @@ pub struct Simulation {
     total_mass: f64,
     /// Under `torque`, each link's torque in the last step.
     last_link_torques: Vec<DVec3>,
+    /// File frames where the bodies were put back on the target ([`Simulation::restart_at`]).
+    cuts: Vec<usize>,
 }
 
 impl Simulation {
@@ -172,6 +174,7 @@ impl Simulation {
             fell: None,
             total_mass,
             last_link_torques: Vec::new(),
+            cuts: Vec::new(),
             world,
             controller,
             names: rig.names.clone(),
@@ -210,7 +213,31 @@ impl Simulation {
         self.apply_and_step(&controls, plan);
         self.frame = frame;
         self.targets.shift();
-        self.measure(truth)
+        self.measure(truth, true)
+    }
+
+    /// Moves to the next frame by putting every body back on its target `at` (at its target
+    /// velocity) instead of stepping towards it, and measures the error against `truth`. For a
+    /// cut in the capture ([`crate::cuts`]): a jump no body can follow, which a step would turn
+    /// into a divergence or torn joints. The frame is listed in the metrics' `cuts`; its link
+    /// gaps and foot slide are left out of them.
+    pub fn restart_at(&mut self, at: JointFrame<'_>, truth: &[DVec3]) -> Result<StepReport, Diverged> {
+        if let Some(frame) = self.diverged {
+            return Err(Diverged { frame });
+        }
+        let frame = self.frame + 1;
+        self.targets.restart(&self.setup, &self.plan, at, frame);
+        self.world.place(&self.plan, &self.targets.initial_bodies());
+        self.frame = frame;
+        self.cuts.push(frame);
+        if let Some(p) = &mut self.plausibility {
+            p.cut();
+        }
+        self.physics.ground_force = DVec3::ZERO;
+        self.physics.external_force = DVec3::ZERO;
+        self.physics.external_torque = DVec3::ZERO;
+        self.physics.joint_torques.iter_mut().for_each(|t| *t = 0.0);
+        self.measure(truth, false)
     }
 
     /// Gives each body its control, steps the world as `plan` says, and records the external
@@ -333,8 +360,9 @@ impl Simulation {
         (p, mx / self.total_mass.max(f64::MIN_POSITIVE))
     }
 
-    /// Records the error against `positions` and checks for divergence.
-    fn measure(&mut self, positions: &[DVec3]) -> Result<StepReport, Diverged> {
+    /// Records the error against `positions` and checks for divergence; the link gaps count in
+    /// the metrics when `count_gaps` (not at a cut, where the bodies were just placed).
+    fn measure(&mut self, positions: &[DVec3], count_gaps: bool) -> Result<StepReport, Diverged> {
         let space = self.setup.space;
         let limit = (DIVERGENCE_HEIGHTS * self.setup.figure_height / space.scale).powi(2);
         let speed_limit = (DIVERGENCE_SPEED_HEIGHTS * self.setup.figure_height) as f32;
@@ -353,7 +381,9 @@ impl Simulation {
         for k in 0..self.world.link_count() {
             let gap = f64::from(self.world.link_gap(k)) / space.scale;
             ok &= gap.is_finite();
-            self.tracker.push_gap(gap);
+            if count_gaps {
+                self.tracker.push_gap(gap);
+            }
         }
         if !ok {
             self.diverged = Some(self.frame);
@@ -445,6 +475,7 @@ impl Simulation {
     pub fn metrics(&self, wall_seconds: f64) -> Metrics {
         let mut m = self.tracker.finish(&self.names, self.dt, !self.plan.links.is_empty(), self.diverged, wall_seconds);
         m.fell_at_frame = self.fell;
+        m.cuts.clone_from(&self.cuts);
         (m.external_wrench, m.contact) = self.wrench.finish();
         m.plausibility = self.plausibility.as_ref().map(PlausibilityTracker::finish);
         for (j, jm) in m.joints.iter_mut().enumerate() {
@@ -456,6 +487,11 @@ impl Simulation {
     /// What the last frame's physics was: ground reaction, external wrench, joint torques.
     pub fn frame_physics(&self) -> &FramePhysics {
         &self.physics
+    }
+
+    /// The file frames where the bodies were put back on the target, in order.
+    pub fn cuts(&self) -> &[usize] {
+        &self.cuts
     }
 
     /// The file frame where the root fell (see [`FALL_DISTANCE`]), if it did.

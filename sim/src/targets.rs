@@ -168,6 +168,25 @@ impl Targets {
         Targets { window, aim, scaled, dt }
     }
 
+    /// Starts the targets again at the pose `start` (file frame `frame`), as [`Targets::new`]
+    /// does without a frame before: after a cut, nothing from before it carries over (the
+    /// scaled pose restarts from the capture's).
+    pub(crate) fn restart(&mut self, setup: &RunSetup, plan: &BodyPlan, start: JointFrame<'_>, frame: usize) {
+        if let Some(ScaledPose { motion, parent }) = &mut self.scaled {
+            *motion = ScaledMotion::new(parent.clone());
+            if let Some(r) = start.rotations {
+                motion.advance(start.positions, r, &vec![1.0; parent.len()]);
+            }
+        }
+        let dt = self.dt;
+        let targeting = Targeting { setup, plan, aim: &self.aim, dt, scale_velocities: self.scaled.is_none() };
+        let [prev, current, _] = &mut self.window.frames;
+        targeting.fill(&start, None, frame, current);
+        for (p, c) in prev.iter_mut().zip(current.iter()) {
+            *p = BodyTarget { com: c.com - c.velocity * dt as f32, ..*c };
+        }
+    }
+
     /// The targets around the coming step.
     pub(crate) fn window(&self) -> &TargetWindow {
         &self.window

@@ -171,6 +171,17 @@ impl SkeletonWorld {
         SkeletonWorld { physics, handles, links }
     }
 
+    /// Puts every body of `plan` in the state `bodies[i]` (as [`SkeletonWorld::new`] starts
+    /// them), e.g. back on the target after a cut in the capture. Link motors keep their targets.
+    pub fn place(&mut self, plan: &BodyPlan, bodies: &[InitialBody]) {
+        for ((spec, body), &h) in plan.bodies.iter().zip(bodies).zip(&self.handles) {
+            let b = &mut self.physics.bodies[h];
+            b.set_position(Pose::from_parts(body.com - body.rotation * spec.local_com(), body.rotation), true);
+            b.set_linvel(body.velocity, true);
+            b.set_angvel(body.angular_velocity, true);
+        }
+    }
+
     /// Number of bodies.
     pub fn body_count(&self) -> usize {
         self.handles.len()

@@ -43,3 +43,31 @@ fn the_glitched_captures_have_cuts_and_the_clean_ones_none() {
         assert_eq!(cuts_of(path), Vec::<usize>::new(), "{name}");
     }
 }
+
+/// The two glitched captures simulate with the defaults: the run puts the bodies back at
+/// each cut instead of diverging (salsa_10_daz did at frame 357) or tearing its joints
+/// (05_06_leeds_reexport opened a 1.6 mm gap), lists the cuts, and holds 1 mm elsewhere.
+#[test]
+fn runs_put_the_bodies_back_at_cuts_and_hold_their_joints_elsewhere() {
+    let Some(cmu) = shared("cmu") else { return };
+    for name in ["salsa_10_daz", "05_06_leeds_reexport"] {
+        let path = cmu.join("variants").join(format!("{name}.bvh"));
+        let capture = PreparedCapture::new(&Capture::load(&path, CaptureOptions::default()).unwrap());
+        let out = mocapsim_sim::run(&capture, &mocapsim_sim::SimConfig::default(), mocapsim_sim::Record::default()).unwrap();
+        let m = &out.metrics;
+        assert!(!m.diverged, "{name} diverged at {:?}", m.diverged_at_frame);
+        assert_eq!(m.cuts, cuts_of(&path), "{name}: the run's cuts are the capture's");
+        let gap = m.max_joint_gap_mm.unwrap();
+        assert!(gap <= 1.0, "{name}: joint gap {gap:.3} mm outside the cuts");
+        assert!(m.mpjpe_mm < 5.0, "{name}: {:.2} mm", m.mpjpe_mm);
+    }
+}
+
+/// A clean capture has no cuts, so its run is what it was without them.
+#[test]
+fn a_clean_capture_runs_without_cuts() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../fixtures/bvh/141_02.bvh");
+    let capture = PreparedCapture::new(&Capture::load(&path, CaptureOptions::default()).unwrap());
+    let out = mocapsim_sim::run(&capture, &mocapsim_sim::SimConfig::default(), mocapsim_sim::Record::default()).unwrap();
+    assert!(out.metrics.cuts.is_empty());
+}

@@ -119,6 +119,10 @@ fn print_table(out: &RunOutput, file: &Path) {
     if let Some(g) = m.max_joint_gap_mm {
         println!("max joint gap           {g:.3} mm");
     }
+    if !m.cuts.is_empty() {
+        let frames: Vec<String> = m.cuts.iter().map(usize::to_string).collect();
+        println!("cuts                    frames {} (bodies put back on the target there; left out of the gap)", frames.join(", "));
+    }
     let w = &m.external_wrench;
     println!(
         "external wrench         force {:.1} % of weight (max {:.1}), torque {:.2} % of weight × height (max {:.2})",
@@ -296,6 +300,12 @@ pub fn run_simulate(args: SimulateArgs) -> Result<(), CliError> {
                 write_bytes(path, overwrite, &inputs, &bytes)?;
             }
         }
+    }
+    for f in &out.metrics.cuts {
+        eprintln!(
+            "warning: {}: frame {f} is a cut (joints jump far beyond the capture's own motion); the bodies were put back on the target there",
+            file.display()
+        );
     }
     let doc = MetricsDoc::new(out, file.display().to_string());
     if let Some(path) = &args.metrics {
