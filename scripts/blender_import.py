@@ -1,6 +1,7 @@
-"""Reads a BVH file with Blender's own importer and writes every joint's world position per frame.
+"""Reads a BVH or glTF file with Blender's own importer and writes every joint's world position per frame.
 
     python blender_import.py IN.bvh OUT.csv [--frames FIRST:LAST]
+    python blender_import.py IN.glb OUT.csv          (or IN.gltf)
     python blender_import.py --batch JOBS.tsv
 
 
@@ -13,7 +14,17 @@ compares directly with `mocapsim positions` (which also numbers frames from 0, i
 one job per line, `IN.bvh<TAB>OUT.csv[<TAB>FIRST:LAST]`, and runs them all in this one process
 (Blender's start-up costs seconds, an import a fraction of one); each starts from an empty scene.
 
-What the import does, and how it is undone:
+A `.glb` or `.gltf` input goes through Blender's glTF importer instead (bpy.ops.import_scene.gltf,
+default options). Each glTF node becomes an object named after it (a mesh object where the node
+has a mesh, an empty otherwise); OUT.csv then has one row per animation key and object: `frame`
+is the key's index (0 for the animation's first key, in the order of the keys' times), and x, y,
+z the object's world position converted back to glTF's own frame (metres, +Y up): Blender's
+importer turns glTF's +Y up into Blender's +Z up, (x, y, z) -> (x, -z, y), which is undone. The
+importer keys glTF time t at Blender frame t * fps (the scene's rate, 24 by default), so keys
+fall between whole frames; each is evaluated at its own frame and subframe, read from the
+animation's curves.
+
+What the BVH import does, and how it is undone:
 - Axes: Blender is Z-up, BVH Y-up. The importer's defaults (axis_forward='-Z', axis_up='Y') build
   the rotation G = axis_conversion(from_forward='-Z', from_up='Y') and bake it into the armature
   (transform_apply), so Blender's world position of a joint is G times its BVH position. The
@@ -58,11 +69,54 @@ def main(argv):
         for job in jobs:
             if len(job) not in (2, 3):
                 sys.exit(f"blender_import: bad job line in {args.batch}: {job!r}")
-            export_positions(job[0], job[1], job[2] if len(job) == 3 else None)
+            read_any(job[0], job[1], job[2] if len(job) == 3 else None)
     elif args.bvh and args.out:
-        export_positions(args.bvh, args.out, args.frames)
+        read_any(args.bvh, args.out, args.frames)
     else:
         parser.error("give IN.bvh OUT.csv, or --batch JOBS.tsv")
+
+
+def read_any(in_path, out_path, frames):
+    """Reads `in_path` with the importer its extension names."""
+    if in_path.lower().endswith((".glb", ".gltf")):
+        if frames:
+            sys.exit(f"blender_import: --frames is for BVH input, not {in_path}")
+        gltf_positions(in_path, out_path)
+    else:
+        export_positions(in_path, out_path, frames)
+
+
+def gltf_positions(gltf_path, out_path):
+    """Imports `gltf_path` into an empty scene and writes its nodes' positions per animation key."""
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    result = bpy.ops.import_scene.gltf(filepath=gltf_path)
+    if result != {"FINISHED"}:
+        sys.exit(f"blender_import: importing {gltf_path} failed: {result}")
+    objects = list(bpy.data.objects)
+    keys = sorted({kp.co[0] for o in objects for curve in animation_curves(o) for kp in curve.keyframe_points})
+    if not keys:
+        sys.exit(f"blender_import: {gltf_path} has no animation keys")
+    scene = bpy.context.scene
+    with open(out_path, "w", newline="") as out:
+        writer = csv.writer(out, lineterminator="\n")
+        writer.writerow(["frame", "joint", "x", "y", "z"])
+        for index, key in enumerate(keys):
+            whole = int(key // 1)
+            scene.frame_set(whole, subframe=key - whole)
+            depsgraph = bpy.context.evaluated_depsgraph_get()
+            for o in objects:
+                p = o.evaluated_get(depsgraph).matrix_world.translation
+                writer.writerow([index, o.name, repr(p.x), repr(p.z), repr(-p.y)])
+
+
+def animation_curves(obj):
+    """The animation curves of `obj`'s action (Blender 5 keeps them in layered channel bags)."""
+    action = obj.animation_data.action if obj.animation_data else None
+    if action is None:
+        return []
+    if hasattr(action, "fcurves"):
+        return list(action.fcurves)
+    return [c for layer in action.layers for strip in layer.strips for bag in strip.channelbags for c in bag.fcurves]
 
 
 def export_positions(bvh_path, out_path, frames):

@@ -5,9 +5,13 @@
 //! `scripts/blender_import.py`) and compares, frame by frame, every joint:
 //! - `simulate X --out x.bvh --positions-out x.csv`: Blender's reading of x.bvh is x.csv, the
 //!   simulated positions, within 1 mm (in the capture's real units), for the independent and
-//!   the constrained models;
+//!   the constrained models and the `torque` controller (a figure moved by joint torques, whose
+//!   export carries what the ground did to it);
 //! - Blender's reading of the original X is ours (`positions --position-channels replace`, the
-//!   rule Blender's importer follows), within 1 mm.
+//!   rule Blender's importer follows), within 1 mm;
+//! - `simulate X --model constrained --out x.glb --positions-out x.csv`: Blender's glTF importer
+//!   reads x.glb as the simulation (the constrained model's bound: the glTF is built from the
+//!   same BVH export), and within 1 mm of what its BVH importer reads from that export.
 //!
 //! It needs Blender: `scripts/install-blender.sh` puts bpy in `target/blender-venv` (or
 //! `$MOCAPSIM_BLENDER_VENV`). Without it the test says so and passes, unless
@@ -16,6 +20,8 @@
 mod common;
 use common::*;
 
+use mocapsim::bvh::UpAxis;
+use mocapsim::gltf::AxisConversion;
 use std::collections::{BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -54,7 +60,8 @@ const PASSING: &[&str] = &[
 
 /// KNOWN FAILURES: captures whose export does not reproduce the simulation within
 /// [`BOUND_MM`], held meanwhile to a looser bound per model, `(file, independent mm,
-/// constrained mm)`, about twice what they measured. Blender still reads each export exactly as
+/// constrained mm)`, about twice what they measured (`torque` runs on the constrained model's
+/// bodies and is held to the constrained bound). Blender still reads each export exactly as
 /// our own parser does, and the original as we do, within [`BOUND_MM`]: the error is the
 /// export's, not a reader's. Two causes, both outside the export (move a file to [`PASSING`]
 /// once it passes):
@@ -85,8 +92,9 @@ const LEFT_OUT: &[(&str, &str)] = &[
     ("cmu/141_02.bvh", "the bundled fixtures/bvh/141_02.bvh, checked always"),
 ];
 
-/// The body models whose exports are checked.
-const MODELS: [&str; 2] = ["independent", "constrained"];
+/// The runs whose exports are checked: a name, and the flags that make it.
+const MODELS: [(&str, [&str; 2]); 3] =
+    [("independent", ["--model", "independent"]), ("constrained", ["--model", "constrained"]), ("torque", ["--controller", "torque"])];
 
 /// The venv's Python with bpy, or `None` (after saying so) when it is not installed;
 /// `MOCAPSIM_REQUIRE_BLENDER=1` makes its absence a failure.
@@ -136,6 +144,30 @@ fn largest_gap(ours: &HashMap<(usize, String), [f64; 3]>, theirs: &HashMap<(usiz
     worst
 }
 
+/// Blender's glTF reading of a case's constrained run against the simulation, and against
+/// Blender's BVH reading of the same run's BVH export, in mm (glTF's metres).
+fn gltf_gaps(case: &Case) -> (f64, f64) {
+    let g = &case.gltf;
+    let what = format!("{} glTF", case.name);
+    let to_gltf = |rows: HashMap<(usize, String), [f64; 3]>| -> HashMap<(usize, String), [f64; 3]> {
+        rows.into_iter().map(|(k, p)| (k, g.axes.point(glam::DVec3::from_array(p)).to_array())).collect()
+    };
+    let simulated = to_gltf(read_positions(&g.simulated, 2));
+    let blender = read_positions(&g.blender, 1);
+    let first = simulated.keys().map(|(f, _)| *f).min().unwrap();
+    let sim_mm = largest_gap(&simulated, &blender, -(first as isize), &what) * 1000.0;
+    // Blender's BVH reading of the constrained export: its frame k is glTF key k (after a kept
+    // T-pose frame, which the glTF does not have).
+    let run = case.runs.iter().find(|r| r.model == "constrained").unwrap();
+    let bvh_reading = to_gltf(read_positions(&run.blender, 1));
+    let frames: BTreeSet<usize> = bvh_reading.keys().map(|(f, _)| *f).collect();
+    let keys: BTreeSet<usize> = blender.keys().map(|(f, _)| *f).collect();
+    let tpose = frames.len() - keys.len();
+    let bvh_reading: HashMap<_, _> = bvh_reading.into_iter().filter(|((f, _), _)| *f >= tpose).collect();
+    let readers_mm = largest_gap(&bvh_reading, &blender, -(tpose as isize), &what) * 1000.0;
+    (sim_mm, readers_mm)
+}
+
 /// One capture's runs: what `mocapsim` wrote, and what Blender is to read.
 struct Case {
     name: String,
@@ -145,6 +177,17 @@ struct Case {
     runs: Vec<Run>,
     /// The capture, our reading of it, Blender's, and the frames compared (FIRST:LAST).
     original: (PathBuf, PathBuf, PathBuf, String),
+    /// The constrained run exported as glTF.
+    gltf: GltfRun,
+}
+
+/// A constrained run written as glTF: the file, the simulated positions, Blender's reading,
+/// and the conversion from the capture's frame to glTF's.
+struct GltfRun {
+    glb: PathBuf,
+    simulated: PathBuf,
+    blender: PathBuf,
+    axes: AxisConversion,
 }
 
 /// One simulation of a capture.
@@ -170,11 +213,11 @@ fn prepare(name: &str, capture: &Path, bounds_mm: [f64; 2], dir: &Path) -> Case 
     let last = (frames - 1).min(first + FRAMES - 1);
     let range = format!("{first}:{last}");
     let mut runs = Vec::new();
-    for (model, bound_mm) in MODELS.into_iter().zip(bounds_mm) {
+    for ((model, flags), bound_mm) in MODELS.into_iter().zip([bounds_mm[0], bounds_mm[1], bounds_mm[1]]) {
         let path = |suffix: &str| dir.join(format!("{model}{suffix}"));
         let run = Run { model, bound_mm, bvh: path(".bvh"), simulated: path(".csv"), ours: path(".ours.csv"), blender: path(".blender.csv") };
         let (bvh, csv) = (run.bvh.to_str().unwrap(), run.simulated.to_str().unwrap());
-        let o = mocapsim(["simulate", file, "--model", model, "--frames", &range, "--out", bvh, "--positions-out", csv]);
+        let o = mocapsim(["simulate", file, flags[0], flags[1], "--frames", &range, "--out", bvh, "--positions-out", csv]);
         assert!(o.status.success(), "{name} {model}: {}", stderr(&o));
         // Every frame, numbered from 0 as Blender's reading is.
         let o = mocapsim(["positions", bvh, "--tpose", "keep", "--out", run.ours.to_str().unwrap()]);
@@ -184,7 +227,17 @@ fn prepare(name: &str, capture: &Path, bounds_mm: [f64; 2], dir: &Path) -> Case 
     let ours = dir.join("original.csv");
     let o = mocapsim(["positions", file, "--position-channels", "replace", "--out", ours.to_str().unwrap()]);
     assert!(o.status.success(), "{name}: {}", stderr(&o));
-    Case { name: name.to_string(), metres_per_unit, runs, original: (capture.to_path_buf(), ours, dir.join("original.blender.csv"), range) }
+    let up: UpAxis = info["up_axis"].as_str().unwrap().parse().unwrap();
+    let gltf = GltfRun {
+        glb: dir.join("constrained.glb"),
+        simulated: dir.join("constrained.glb.csv"),
+        blender: dir.join("constrained.glb.blender.csv"),
+        axes: AxisConversion::new(metres_per_unit, up),
+    };
+    let (glb, csv) = (gltf.glb.to_str().unwrap(), gltf.simulated.to_str().unwrap());
+    let o = mocapsim(["simulate", file, "--model", "constrained", "--frames", &range, "--out", glb, "--positions-out", csv]);
+    assert!(o.status.success(), "{name} glTF: {}", stderr(&o));
+    Case { name: name.to_string(), metres_per_unit, runs, original: (capture.to_path_buf(), ours, dir.join("original.blender.csv"), range), gltf }
 }
 
 #[test]
@@ -248,6 +301,7 @@ fn blender_reads_our_exports_and_our_readings_of_captures() {
         }
         let (capture, _, blender, range) = &case.original;
         text += &format!("{}\t{}\t{range}\n", capture.display(), blender.display());
+        text += &format!("{}\t{}\n", case.gltf.glb.display(), case.gltf.blender.display());
     }
     std::fs::write(&jobs, text).unwrap();
     let o = Command::new(&python).arg(root().join("scripts/blender_import.py")).arg("--batch").arg(&jobs).output().unwrap();
@@ -255,7 +309,7 @@ fn blender_reads_our_exports_and_our_readings_of_captures() {
 
     let mut failures = Vec::new();
     eprintln!("max error, mm: Blender's reading of the export against the simulation (and against ours), and of the capture against ours");
-    eprintln!("{:<52} {:>22} {:>22} {:>10}", "capture", "independent", "constrained", "original");
+    eprintln!("{:<52} {:>22} {:>22} {:>22} {:>10} {:>22}", "capture", "independent", "constrained", "torque", "original", "glTF (vs Blender's BVH)");
     for case in &cases {
         let mm = |units: f64| units * case.metres_per_unit * 1000.0;
         let mut row = String::new();
@@ -289,7 +343,15 @@ fn blender_reads_our_exports_and_our_readings_of_captures() {
         if err > BOUND_MM {
             failures.push(format!("{} original: Blender reads it {err:.4} mm from our reading (bound {BOUND_MM} mm)", case.name));
         }
-        eprintln!("{:<52}{row} {err:>10.6}", case.name);
+        let (sim_mm, readers_mm) = gltf_gaps(case);
+        let constrained_bound = case.runs.iter().find(|r| r.model == "constrained").unwrap().bound_mm;
+        if sim_mm > constrained_bound {
+            failures.push(format!("{} glTF: Blender reads it {sim_mm:.4} mm from the simulation (bound {constrained_bound} mm)", case.name));
+        }
+        if readers_mm > BOUND_MM {
+            failures.push(format!("{} glTF: Blender's glTF and BVH readings differ by {readers_mm:.4} mm (bound {BOUND_MM} mm)", case.name));
+        }
+        eprintln!("{:<52}{row} {err:>10.6} {sim_mm:>10.4} ({readers_mm:>9.6})", case.name);
     }
     eprintln!("{} captures in {:.1} s", cases.len(), started.elapsed().as_secs_f64());
     assert!(failures.is_empty(), "{}", failures.join("\n"));
