@@ -81,7 +81,7 @@ fn refused(args: &[&str], outputs: &[&Path], message: &str) {
 fn the_library_gives_each_message_and_the_key_it_starts_with() {
     let prepared = capture();
     for bad in TABLE {
-        let config = Scenario::parse(bad.toml, Path::new("bad.toml")).unwrap();
+        let config = Scenario::parse(bad.toml, Path::new("bad.toml")).unwrap().config;
         let e = config.validate().expect_err(bad.toml);
         assert_eq!(e.to_string(), bad.message, "{}", bad.toml);
         assert!(bad.message.starts_with(&format!("{}: ", e.key())), "{}: key {}", bad.toml, e.key());
@@ -156,7 +156,7 @@ fn the_viewer_refuses_each_setting_with_the_same_message() {
 
     let mut worker = Worker::new(Arc::new(Unreachable), Arc::new(|| {}));
     for bad in TABLE {
-        worker.simulate(Scenario::parse(bad.toml, Path::new("bad.toml")).unwrap());
+        worker.simulate(Scenario::parse(bad.toml, Path::new("bad.toml")).unwrap().config);
         let started = Instant::now();
         let result = loop {
             let done = worker.poll().into_iter().find_map(|e| match e {

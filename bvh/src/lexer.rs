@@ -116,7 +116,9 @@ impl<'a> Lexer<'a> {
             while self
                 .src
                 .get(self.pos)
-                .is_some_and(|&b| !b.is_ascii_whitespace() && !is_brace(b))
+                // A token ends where `skip_whitespace` would skip (a vertical tab included,
+                // which `is_ascii_whitespace` leaves out) or at a brace.
+                .is_some_and(|&b| !is_blank(b) && b != b'\n' && b != b'\r' && !is_brace(b))
             {
                 self.pos += 1;
             }

@@ -9,7 +9,7 @@ use super::CliError;
 use mocapsim::sim::export::simulated_bvh;
 use mocapsim::output::{write_bytes, write_file, Overwrite};
 use mocapsim::plot::{LinePlot, Series};
-use mocapsim::sim::{run, ControllerKind, MetricsDoc, PreparedCapture, Record, RunOutput, SimConfig, SimulatedRun};
+use mocapsim::sim::{ControllerKind, MetricsDoc, PreparedCapture, Record, RunOutput, SimConfig, SimulatedRun};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

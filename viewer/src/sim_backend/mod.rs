@@ -13,11 +13,11 @@ mod space;
 use std::path::Path;
 use std::sync::{Arc, Mutex};
 
-use mocapsim_bvh::{Capture, CaptureOptions, FrameCount, PositionChannels, TPosePolicy, UpAxis, write_bvh};
+use mocapsim_bvh::write_bvh;
 use mocapsim_output::{Overwrite, write_bytes, write_file};
 use mocapsim_sim::export::simulated_bvh;
 pub use mocapsim_sim::{CaptureSource, LoadedCapture, SimulatedRun};
-use mocapsim_sim::{MetricsDoc, PreparedCapture, Record, RunOutput, Scenario, SimConfig};
+use mocapsim_sim::{MetricsDoc, Record, RunOutput, Scenario, SimConfig};
 
 use crate::backend::{Backend, CaptureInfo};
 use crate::playback::Playback;
