@@ -5,9 +5,9 @@
 //! simulated is its inverse times the frame time. Compare with the references in
 //! `../shared/anchors/` on the same file with `scripts/compare-anchors.sh`.
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use mocapsim::bvh::{Capture, CaptureOptions};
-use mocapsim::sim::{run, ControllerKind, JointFrame, PreparedCapture, Record, SimConfig, Simulation};
+use mocapsim::sim::{ControllerKind, JointFrame, PreparedCapture, Record, SimConfig, Simulation, run};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
@@ -31,32 +31,36 @@ fn control_loop(c: &mut Criterion) {
     // The `torque` frame beside the `pd` one: the contact problem, the Newton–Euler pass, the
     // link motors and its minimum of 4 substeps.
     for (law, config) in [("pd", &pd), ("torque", &torque)] {
-    let id = if law == "pd" { format!("one_frame/constrained/{name}") } else { format!("one_frame/torque/{name}") };
-    g.bench_function(id, |b| {
-        b.iter_custom(|iters| {
-            let mut total = Duration::ZERO;
-            let mut sim = Simulation::new(&capture, &config, frame(0)).expect("valid config");
-            let mut k = 1;
-            for _ in 0..iters {
-                if k == frames {
-                    sim = Simulation::new(&capture, &config, frame(0)).expect("valid config");
-                    k = 1;
+        let id = if law == "pd" { format!("one_frame/constrained/{name}") } else { format!("one_frame/torque/{name}") };
+        g.bench_function(id, |b| {
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                let mut sim = Simulation::new(&capture, config, frame(0)).expect("valid config");
+                let mut k = 1;
+                for _ in 0..iters {
+                    if k == frames {
+                        sim = Simulation::new(&capture, config, frame(0)).expect("valid config");
+                        k = 1;
+                    }
+                    let t = Instant::now();
+                    black_box(sim.step(frame(k)).ok());
+                    total += t.elapsed();
+                    k += 1;
                 }
-                let t = Instant::now();
-                black_box(sim.step(frame(k)).ok());
-                total += t.elapsed();
-                k += 1;
-            }
-            total
-        })
-    });
+                total
+            })
+        });
     }
     g.finish();
     let mut g = c.benchmark_group("whole_capture");
     g.sample_size(10);
     g.throughput(Throughput::Elements(frames as u64 - 1));
-    g.bench_function(format!("constrained/{name}"), |b| b.iter(|| black_box(run(&capture, &pd, Record::default()).expect("valid").metrics.mean_sq_err)));
-    g.bench_function(format!("torque/{name}"), |b| b.iter(|| black_box(run(&capture, &torque, Record::default()).expect("valid").metrics.mean_sq_err)));
+    g.bench_function(format!("constrained/{name}"), |b| {
+        b.iter(|| black_box(run(&capture, &pd, Record::default()).expect("valid").metrics.mean_sq_err))
+    });
+    g.bench_function(format!("torque/{name}"), |b| {
+        b.iter(|| black_box(run(&capture, &torque, Record::default()).expect("valid").metrics.mean_sq_err))
+    });
     g.finish();
 }
 

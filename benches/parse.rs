@@ -1,6 +1,6 @@
 //! Parse throughput (MB/s) on a real CMU capture, and forward kinematics over all its frames.
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use mocapsim::bvh::{Bvh, Kinematics, Pose, PositionChannels};
 use std::hint::black_box;
 

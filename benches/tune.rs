@@ -2,10 +2,10 @@
 //! simulations) on the bundled paper capture 141_02, with 1 and 2 worker threads.
 //! Criterion's "elements/s" is simulations per second.
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use mocapsim::bvh::{Capture, CaptureOptions};
 use mocapsim::sim::{ControllerKind, PreparedCapture, SimConfig};
-use mocapsim::tune::{tune, Control, TuneConfig};
+use mocapsim::tune::{Control, TuneConfig, tune};
 use std::sync::atomic::AtomicBool;
 
 fn simulations_per_second(c: &mut Criterion) {

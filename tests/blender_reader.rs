@@ -95,7 +95,8 @@ const LEFT_OUT: &[(&str, &str)] = &[
 ];
 
 /// Captures the `torque` controller is not run on here, and why.
-const TORQUE_LEFT_OUT: &[(&str, &str)] = &[("other/bvhio_root_rotation_only.bvh", "its root never translates: the torque figure diverges at frame 11")];
+const TORQUE_LEFT_OUT: &[(&str, &str)] =
+    &[("other/bvhio_root_rotation_only.bvh", "its root never translates: the torque figure diverges at frame 11")];
 
 /// The runs whose exports are checked: a name, and the flags that make it.
 const MODELS: [(&str, [&str; 2]); 3] =

@@ -12,9 +12,14 @@ use std::process::Command;
 /// The validator's folder, as `scripts/install-gltf-validator.sh` installs it, or `None`.
 fn validator() -> Option<PathBuf> {
     let dir = std::env::var_os("MOCAPSIM_GLTF_VALIDATOR_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target/gltf-validator"));
-    let ok = Command::new("node").arg("--version").output().is_ok_and(|o| o.status.success()) && dir.join("node_modules/gltf-validator/package.json").is_file();
+    let ok = Command::new("node").arg("--version").output().is_ok_and(|o| o.status.success())
+        && dir.join("node_modules/gltf-validator/package.json").is_file();
     if !ok {
-        assert!(std::env::var("MOCAPSIM_REQUIRE_GLTF_VALIDATOR").map_or(true, |v| v != "1"), "MOCAPSIM_REQUIRE_GLTF_VALIDATOR=1 but the validator is not installed in {}", dir.display());
+        assert!(
+            std::env::var("MOCAPSIM_REQUIRE_GLTF_VALIDATOR").map_or(true, |v| v != "1"),
+            "MOCAPSIM_REQUIRE_GLTF_VALIDATOR=1 but the validator is not installed in {}",
+            dir.display()
+        );
         eprintln!("skipping the glTF validator: not installed in {} (scripts/install-gltf-validator.sh)", dir.display());
         return None;
     }

@@ -10,7 +10,16 @@ fn metrics_json_has_the_documented_keys_and_meets_the_targets() {
     let m = dir.path().join("m.json");
     let t = dir.path().join("t.csv");
     let p = dir.path().join("e.png");
-    let o = mocapsim(["simulate", fixture("12_01.bvh").to_str().unwrap(), "--metrics", m.to_str().unwrap(), "--trace", t.to_str().unwrap(), "--plot", p.to_str().unwrap()]);
+    let o = mocapsim([
+        "simulate",
+        fixture("12_01.bvh").to_str().unwrap(),
+        "--metrics",
+        m.to_str().unwrap(),
+        "--trace",
+        t.to_str().unwrap(),
+        "--plot",
+        p.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v = json(&m);
     for key in ["mean_sq_err", "var", "mpjpe_mm", "max_joint_gap_mm", "diverged", "diverged_at_frame", "frames", "wall_seconds", "joints"] {
@@ -52,7 +61,18 @@ fn exported_bvh_and_positions_round_trip_through_the_cli() {
     let csv = dir.path().join("sim.csv");
     let m = dir.path().join("m.json");
     let f = fixture("141_02.bvh");
-    let o = mocapsim(["simulate", f.to_str().unwrap(), "--model", "skeleton", "--out", bvh.to_str().unwrap(), "--positions-out", csv.to_str().unwrap(), "--metrics", m.to_str().unwrap()]);
+    let o = mocapsim([
+        "simulate",
+        f.to_str().unwrap(),
+        "--model",
+        "skeleton",
+        "--out",
+        bvh.to_str().unwrap(),
+        "--positions-out",
+        csv.to_str().unwrap(),
+        "--metrics",
+        m.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     // Millimetres per BVH unit, as the run reports it (CMU units are 0.056444 m).
     let mm_per_unit = json(&m)["run"]["metres_per_unit"].as_f64().unwrap() * 1000.0;

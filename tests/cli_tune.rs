@@ -7,7 +7,26 @@ use common::*;
 fn tune(dir: &std::path::Path, threads: &str, extra: &[&str]) -> serde_json::Value {
     let out = dir.join(format!("tuned{threads}.json"));
     let log = dir.join(format!("points{threads}.csv"));
-    let mut args = vec!["tune", "fixtures/bvh/141_02.bvh", "--controller", "paper", "--unit-scale", "1", "--points", "4", "--max-order", "7", "--seed", "9", "--threads", threads, "--out", out.to_str().unwrap(), "--log", log.to_str().unwrap()];
+    let mut args = vec![
+        "tune",
+        "fixtures/bvh/141_02.bvh",
+        "--controller",
+        "paper",
+        "--unit-scale",
+        "1",
+        "--points",
+        "4",
+        "--max-order",
+        "7",
+        "--seed",
+        "9",
+        "--threads",
+        threads,
+        "--out",
+        out.to_str().unwrap(),
+        "--log",
+        log.to_str().unwrap(),
+    ];
     args.extend_from_slice(extra);
     let o = mocapsim(&args);
     assert!(o.status.success(), "{}", stderr(&o));
@@ -28,7 +47,15 @@ fn tuned_json_is_the_same_on_one_thread_and_two_and_simulate_uses_it() {
     assert!(log.starts_with("method,index,run,kf,kvc,order,mean_sq_err,var,status"));
     assert_eq!(log.lines().count(), 1 + 12);
     // simulate --params reproduces the tuned error.
-    let o = mocapsim(["simulate", "fixtures/bvh/141_02.bvh", "--params", dir.path().join("tuned1.json").to_str().unwrap(), "--unit-scale", "1", "--json"]);
+    let o = mocapsim([
+        "simulate",
+        "fixtures/bvh/141_02.bvh",
+        "--params",
+        dir.path().join("tuned1.json").to_str().unwrap(),
+        "--unit-scale",
+        "1",
+        "--json",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["run"]["controller"], "paper");
@@ -40,7 +67,22 @@ fn tuned_json_is_the_same_on_one_thread_and_two_and_simulate_uses_it() {
 fn a_search_where_every_candidate_diverges_fails() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("t.json");
-    let o = mocapsim(["tune", "fixtures/bvh/02_01.bvh", "--controller", "paper", "--kf", "5000", "--step", "0", "--points", "2", "--max-order", "3", "--out", out.to_str().unwrap()]);
+    let o = mocapsim([
+        "tune",
+        "fixtures/bvh/02_01.bvh",
+        "--controller",
+        "paper",
+        "--kf",
+        "5000",
+        "--step",
+        "0",
+        "--points",
+        "2",
+        "--max-order",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("every one of the 2 candidates diverged"), "{}", stderr(&o));
     assert!(!out.exists());
@@ -93,7 +135,21 @@ fn ctrl_c_stops_cleanly_and_still_writes_the_best_so_far() {
     let out = dir.path().join("t.json");
     let (mut terminal, stderr_side) = pseudo_terminal();
     let mut child = Command::new(env!("CARGO_BIN_EXE_mocapsim"))
-        .args(["tune", "fixtures/bvh/12_01.bvh", "--controller", "paper", "--unit-scale", "1", "--points", "100000", "--max-order", "19", "--threads", "1", "--out"])
+        .args([
+            "tune",
+            "fixtures/bvh/12_01.bvh",
+            "--controller",
+            "paper",
+            "--unit-scale",
+            "1",
+            "--points",
+            "100000",
+            "--max-order",
+            "19",
+            "--threads",
+            "1",
+            "--out",
+        ])
         .arg(&out)
         .current_dir(root())
         .stdout(Stdio::null())

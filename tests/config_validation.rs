@@ -6,7 +6,7 @@
 
 mod common;
 use common::*;
-use mocapsim::sim::{run, PreparedCapture, Record, Scenario, SimConfig};
+use mocapsim::sim::{PreparedCapture, Record, Scenario, SimConfig, run};
 use std::path::Path;
 
 /// A bad setting: its scenario TOML, the flags that say the same (where flags can), and the
@@ -112,7 +112,7 @@ fn the_commands_refuse_each_setting_with_the_same_message_before_writing() {
         for (command, out) in commands {
             refused(&[command, &["--scenario", scenario]].concat(), &[out], &from_file);
             // `tune` searches the order itself and refuses `--order` whatever its value.
-            if !bad.flags.is_empty() && !(command[0] == "tune" && bad.flags[0].starts_with("--order")) {
+            if !(bad.flags.is_empty() || command[0] == "tune" && bad.flags[0].starts_with("--order")) {
                 refused(&[command, bad.flags].concat(), &[out], bad.message);
             }
         }

@@ -79,10 +79,8 @@ fn two_frames_give_two_different_panels_with_ghost_and_bodies() {
         assert!(ghost > 150, "panel {panel}: too few ghost pixels ({ghost})");
         assert!(body > 300, "panel {panel}: too few body pixels ({body})");
     }
-    let differing = (0..PANEL.1)
-        .flat_map(|y| (0..PANEL.0).map(move |x| (x, y)))
-        .filter(|&(x, y)| img.get_pixel(x, y) != img.get_pixel(x + PANEL.0, y))
-        .count();
+    let differing =
+        (0..PANEL.1).flat_map(|y| (0..PANEL.0).map(move |x| (x, y))).filter(|&(x, y)| img.get_pixel(x, y) != img.get_pixel(x + PANEL.0, y)).count();
     assert!(differing > 1000, "panels nearly identical: {differing} pixels differ");
 
     // The output is not replaced without --force.

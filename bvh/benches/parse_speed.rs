@@ -7,8 +7,8 @@
 
 mod big_capture;
 
-use criterion::{criterion_group, criterion_main, BenchmarkGroup, Criterion, Throughput};
 use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main};
 use mocapsim_bvh::Bvh;
 use std::hint::black_box;
 use std::time::Duration;

@@ -1,7 +1,7 @@
 //! What a capture is, beyond its syntax: a leading T-pose frame, the up axis, the units.
 
-use crate::fk::{Kinematics, Pose};
 use crate::Axis;
+use crate::fk::{Kinematics, Pose};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -174,9 +174,7 @@ pub fn guess_up_axis(kin: &Kinematics<'_>) -> UpAxis {
 /// [`guess_up_axis`] on poses already sampled by [`sample_poses`].
 pub fn up_axis_from(bvh: &crate::Bvh, poses: &[Pose]) -> UpAxis {
     let skeleton = &bvh.skeleton;
-    let named = |words: &[&str]| -> Vec<usize> {
-        skeleton.joint_indices().filter(|&i| name_matches(&skeleton.joint(i).name, words)).collect()
-    };
+    let named = |words: &[&str]| -> Vec<usize> { skeleton.joint_indices().filter(|&i| name_matches(&skeleton.joint(i).name, words)).collect() };
     let heads = named(&["head"]);
     let feet = named(&["foot", "toe", "ankle"]);
     if !heads.is_empty() && !feet.is_empty() {
@@ -225,14 +223,8 @@ pub struct UnitGuess {
 }
 
 /// Usual units a capture is written in (name, metres per unit).
-const UNITS: [(&str, f64); 6] = [
-    ("metres", 1.0),
-    ("feet", 0.3048),
-    ("CMU units", 0.056444),
-    ("inches", 0.0254),
-    ("centimetres", 0.01),
-    ("millimetres", 0.001),
-];
+const UNITS: [(&str, f64); 6] =
+    [("metres", 1.0), ("feet", 0.3048), ("CMU units", 0.056444), ("inches", 0.0254), ("centimetres", 0.01), ("millimetres", 0.001)];
 
 /// A figure this tall (m) is typical; units are judged by how close they bring a capture to it.
 const TYPICAL_HEIGHT_M: f64 = 1.7;

@@ -4,11 +4,11 @@
 //! Frames are always numbered as in the file, from 0: with CMU's T-pose dropped, the motion
 //! runs from frame 1.
 
-use crate::analysis::{detect_tpose, guess_units, guess_up_axis, TPoseCheck, UnitGuess, UpAxis};
+use crate::Bvh;
+use crate::analysis::{TPoseCheck, UnitGuess, UpAxis, detect_tpose, guess_units, guess_up_axis};
 use crate::error::BvhError;
 use crate::fk::{Kinematics, PositionChannels};
 use crate::parse::{FrameCount, ParseOptions};
-use crate::Bvh;
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
 use std::path::Path;

@@ -23,11 +23,7 @@ pub struct ParseError {
 
 impl fmt::Display for ParseError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{}:{}:{}: expected {}, found {}",
-            self.source_name, self.line, self.column, self.expected, self.found
-        )
+        write!(f, "{}:{}:{}: expected {}, found {}", self.source_name, self.line, self.column, self.expected, self.found)
     }
 }
 

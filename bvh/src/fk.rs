@@ -14,8 +14,8 @@
 //! to zero over the capture, and add to it otherwise. When the OFFSET is zero (CMU roots) both
 //! readings agree.
 
-use crate::channel::Channel;
 use crate::Bvh;
+use crate::channel::Channel;
 use glam::{DQuat, DVec3};
 use serde::{Deserialize, Serialize};
 
@@ -178,13 +178,8 @@ impl<'a> Kinematics<'a> {
 /// True when joint `index`'s position channel values stay closer to its OFFSET than to zero.
 fn channels_look_absolute(bvh: &Bvh, index: usize) -> bool {
     let joint = bvh.skeleton.joint(index);
-    let columns: Vec<(usize, usize)> = joint
-        .channels
-        .iter()
-        .enumerate()
-        .filter(|(_, c)| c.is_position())
-        .map(|(k, c)| (joint.first_channel + k, c.axis().index()))
-        .collect();
+    let columns: Vec<(usize, usize)> =
+        joint.channels.iter().enumerate().filter(|(_, c)| c.is_position()).map(|(k, c)| (joint.first_channel + k, c.axis().index())).collect();
     if columns.is_empty() {
         return true;
     }

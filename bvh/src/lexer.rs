@@ -170,25 +170,14 @@ mod tests {
 
     fn texts(src: &str) -> Vec<(String, usize, usize)> {
         let mut lx = Lexer::new(src.as_bytes());
-        std::iter::from_fn(|| lx.next_token())
-            .map(|t| (t.as_str().into_owned(), t.line, t.column))
-            .collect()
+        std::iter::from_fn(|| lx.next_token()).map(|t| (t.as_str().into_owned(), t.line, t.column)).collect()
     }
 
     #[test]
     fn braces_split_from_names_and_positions_are_tracked() {
         let got = texts("ROOT Hips{\r\n\tOFFSET 1 2 3}\r}");
-        let want = [
-            ("ROOT", 1, 1),
-            ("Hips", 1, 6),
-            ("{", 1, 10),
-            ("OFFSET", 2, 2),
-            ("1", 2, 9),
-            ("2", 2, 11),
-            ("3", 2, 13),
-            ("}", 2, 14),
-            ("}", 3, 1),
-        ];
+        let want =
+            [("ROOT", 1, 1), ("Hips", 1, 6), ("{", 1, 10), ("OFFSET", 2, 2), ("1", 2, 9), ("2", 2, 11), ("3", 2, 13), ("}", 2, 14), ("}", 3, 1)];
         let want: Vec<_> = want.iter().map(|(s, l, c)| (s.to_string(), *l, *c)).collect();
         assert_eq!(got, want);
     }

@@ -26,14 +26,14 @@ mod parse;
 mod skeleton;
 mod write;
 
-pub use analysis::{detect_tpose, guess_units, guess_up_axis, sample_poses, units_from, up_axis_from, TPoseCheck, UnitGuess, UpAxis, TPOSE_WINDOW};
+pub use analysis::{TPOSE_WINDOW, TPoseCheck, UnitGuess, UpAxis, detect_tpose, guess_units, guess_up_axis, sample_poses, units_from, up_axis_from};
 pub use capture::{Capture, CaptureOptions, TPosePolicy};
 pub use channel::{Axis, Channel, UnknownChannel};
 pub use error::{BvhError, ParseError};
-pub use fk::{channel_rotation, Kinematics, Pose, PositionChannels};
+pub use fk::{Kinematics, Pose, PositionChannels, channel_rotation};
 pub use lexer::{Lexer, Token};
 pub use motion::Motion;
-pub use parse::{parse, FrameCount, ParseOptions, MAX_CHANNELS_PER_JOINT, MAX_DEPTH};
+pub use parse::{FrameCount, MAX_CHANNELS_PER_JOINT, MAX_DEPTH, ParseOptions, parse};
 pub use skeleton::{Joint, JointKind, Skeleton};
 pub use write::write_bvh;
 

@@ -21,7 +21,7 @@ impl Motion {
             return values.is_empty().then_some(Motion { frame_time, channels, frames: 0, values });
         }
         let frames = values.len() / channels;
-        (values.len() % channels == 0).then_some(Motion { frame_time, channels, frames, values })
+        values.len().is_multiple_of(channels).then_some(Motion { frame_time, channels, frames, values })
     }
 
     /// Motion for a hierarchy without channels: `frames` empty rows.

@@ -9,13 +9,13 @@
 //! The frame lines take the fast path in `frames.rs` (bytes straight to numbers, large captures in
 //! parallel chunks); when it gives up, the lexer reads them again here and names the first error.
 
+use crate::Bvh;
 use crate::channel::Channel;
 use crate::error::ParseError;
 use crate::frames;
 use crate::lexer::{Lexer, Token};
 use crate::motion::Motion;
 use crate::skeleton::{Joint, JointKind, Skeleton};
-use crate::Bvh;
 use glam::DVec3;
 
 /// How to treat a `Frames:` count that disagrees with the motion lines that follow.
@@ -95,13 +95,7 @@ fn describe(token: Option<&Token<'_>>, at_end: &str) -> String {
 
 impl<'a> Parser<'a, '_> {
     fn error_at(&self, line: usize, column: usize, expected: impl Into<String>, found: impl Into<String>) -> ParseError {
-        ParseError {
-            source_name: self.source.to_string(),
-            line,
-            column,
-            expected: expected.into(),
-            found: found.into(),
-        }
+        ParseError { source_name: self.source.to_string(), line, column, expected: expected.into(), found: found.into() }
     }
 
     /// An error at `token`, or at the cursor when there is none.
@@ -172,9 +166,7 @@ impl<'a> Parser<'a, '_> {
         for (k, slot) in v.iter_mut().enumerate() {
             let t = self.next();
             // The message is only formatted for an error: no allocation per value.
-            *slot = t
-                .and_then(|t| parse_f64(t.text))
-                .ok_or_else(|| self.error(t.as_ref(), format!("OFFSET value {} of 3 (a number)", k + 1)))?;
+            *slot = t.and_then(|t| parse_f64(t.text)).ok_or_else(|| self.error(t.as_ref(), format!("OFFSET value {} of 3 (a number)", k + 1)))?;
         }
         Ok(DVec3::from_array(v))
     }
@@ -322,9 +314,8 @@ impl<'a> Parser<'a, '_> {
             other => return Err(self.error(other.as_ref(), "`Frame Time:`")),
         }
         let time_token = self.keyed_value("Time:")?;
-        let frame_time = parse_f64(time_token.text)
-            .filter(|&t| t > 0.0)
-            .ok_or_else(|| self.error(Some(&time_token), "a positive frame time in seconds"))?;
+        let frame_time =
+            parse_f64(time_token.text).filter(|&t| t > 0.0).ok_or_else(|| self.error(Some(&time_token), "a positive frame time in seconds"))?;
         if let Some(extra) = self.lx.next_on_line() {
             return Err(self.error(Some(&extra), "end of line after the frame time"));
         }
@@ -358,31 +349,20 @@ impl<'a> Parser<'a, '_> {
         while self.lx.skip_empty_lines() {
             if frames == declared && options.frame_count == FrameCount::Strict {
                 let t = self.lx.peek_token();
-                return Err(self.error(
-                    t.as_ref(),
-                    format!("end of file after {declared} frames (as `Frames:` on line {frames_line} says)"),
-                ));
+                return Err(self.error(t.as_ref(), format!("end of file after {declared} frames (as `Frames:` on line {frames_line} says)")));
             }
             let line = self.lx.line();
             let mut count = 0;
             while let Some(t) = self.lx.next_on_line() {
                 if count == channels {
-                    return Err(self.error(
-                        Some(&t),
-                        format!("end of frame {} after {channels} values", frames + 1),
-                    ));
+                    return Err(self.error(Some(&t), format!("end of frame {} after {channels} values", frames + 1)));
                 }
                 values.push(self.number(Some(t), "a number")?);
                 count += 1;
             }
             if count < channels {
                 let column = self.lx.column();
-                return Err(self.error_at(
-                    line,
-                    column,
-                    format!("{channels} values in frame {}", frames + 1),
-                    format!("{count} values"),
-                ));
+                return Err(self.error_at(line, column, format!("{channels} values in frame {}", frames + 1), format!("{count} values")));
             }
             frames += 1;
             self.lx.next_line();
@@ -511,8 +491,12 @@ mod tests {
         // Found by `cargo fuzz` (fuzz/README.md): 4000 nested JOINTs overflowed the stack.
         let text = format!("HIERARCHY\nROOT a{{{}", "JOINT a{".repeat(4000));
         assert!(parse_str(&text).unwrap_err().to_string().contains("at most 256 levels of nested joints"));
-        let ok = format!("HIERARCHY\nROOT a{{OFFSET 0 0 0 CHANNELS 1 Xrotation {}{}}}\nMOTION\nFrames: 1\nFrame Time: 1\n{}\n",
-            "JOINT a{OFFSET 0 1 0 CHANNELS 1 Xrotation ".repeat(200), "}".repeat(200), "0 ".repeat(201));
+        let ok = format!(
+            "HIERARCHY\nROOT a{{OFFSET 0 0 0 CHANNELS 1 Xrotation {}{}}}\nMOTION\nFrames: 1\nFrame Time: 1\n{}\n",
+            "JOINT a{OFFSET 0 1 0 CHANNELS 1 Xrotation ".repeat(200),
+            "}".repeat(200),
+            "0 ".repeat(201)
+        );
         assert_eq!(parse_str(&ok).unwrap().skeleton.len(), 201);
     }
 

@@ -140,12 +140,7 @@ impl Skeleton {
 
     /// Indices of the direct children of `index`.
     pub fn children(&self, index: usize) -> impl Iterator<Item = usize> + '_ {
-        self.joints
-            .iter()
-            .enumerate()
-            .skip(index + 1)
-            .filter(move |(_, j)| j.parent == Some(index))
-            .map(|(i, _)| i)
+        self.joints.iter().enumerate().skip(index + 1).filter(move |(_, j)| j.parent == Some(index)).map(|(i, _)| i)
     }
 
     /// The first ROOT or JOINT with this exact name.

@@ -3,7 +3,7 @@
 //! with an independent rotation-matrix implementation; no input makes the parser panic.
 
 use glam::{DMat3, DVec3};
-use mocapsim_bvh::{parse, Axis, Bvh, Channel, Joint, JointKind, Kinematics, Motion, ParseOptions, PositionChannels, Skeleton};
+use mocapsim_bvh::{Axis, Bvh, Channel, Joint, JointKind, Kinematics, Motion, ParseOptions, PositionChannels, Skeleton, parse};
 use proptest::prelude::*;
 
 const ALL_CHANNELS: [Channel; 6] = [
@@ -81,7 +81,13 @@ fn build_skeleton(drafts: Vec<Draft>, roots: usize, small_offsets: bool) -> Skel
         .map(|&i| {
             let d = &drafts[i];
             let end = is_end(i);
-            let kind = if parent[i].is_none() { JointKind::Root } else if end { JointKind::EndSite } else { JointKind::Joint };
+            let kind = if parent[i].is_none() {
+                JointKind::Root
+            } else if end {
+                JointKind::EndSite
+            } else {
+                JointKind::Joint
+            };
             let channels = if end { Vec::new() } else { d.channels.clone() };
             let offset = if small_offsets { DVec3::from_array(d.offset.map(|v| v % 10.0)) } else { DVec3::from_array(d.offset) };
             let j = Joint { name: d.name.clone(), kind, parent: parent[i].map(|p| new_index[p]), offset, channels, first_channel: column };

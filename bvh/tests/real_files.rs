@@ -5,7 +5,7 @@
 
 mod shared_data;
 
-use mocapsim_bvh::{detect_tpose, guess_units, guess_up_axis, Axis, Bvh, Kinematics, PositionChannels};
+use mocapsim_bvh::{Axis, Bvh, Kinematics, PositionChannels, detect_tpose, guess_units, guess_up_axis};
 use shared_data::{bvh_files, shared_bvh_dir};
 use std::collections::BTreeMap;
 use std::path::Path;

@@ -22,7 +22,15 @@ fn main() {
         if g * mm > threshold {
             let link = sim.plan().links[l];
             let (j, e) = sim.sq_errors().iter().enumerate().fold((0, 0.0), |a, (j, &e)| if e > a.1 { (j, e) } else { a });
-            println!("frame {} gap {:.2} mm at {} (child {}) | worst err {} {:.2} mm", sim.frame(), g * mm, capture.names[link.joint], capture.names[sim.plan().bodies[link.child].joint], capture.names[j], e.sqrt() * mm);
+            println!(
+                "frame {} gap {:.2} mm at {} (child {}) | worst err {} {:.2} mm",
+                sim.frame(),
+                g * mm,
+                capture.names[link.joint],
+                capture.names[sim.plan().bodies[link.child].joint],
+                capture.names[j],
+                e.sqrt() * mm
+            );
         }
     }
 }

@@ -23,7 +23,11 @@ fn drift(capsules: bool, linked: bool, motors: bool, gyroscopic: bool) -> (f64, 
     let bend = glam::Quat::from_rotation_z(0.7);
     let a = bodies.insert(RigidBodyBuilder::dynamic().gyroscopic_forces_enabled(gyroscopic).can_sleep(false));
     let b = bodies.insert(
-        RigidBodyBuilder::dynamic().pose(Pose::from_parts(half + bend * half, bend)).angvel(Vec3::new(1.0, 0.5, 3.0)).gyroscopic_forces_enabled(gyroscopic).can_sleep(false),
+        RigidBodyBuilder::dynamic()
+            .pose(Pose::from_parts(half + bend * half, bend))
+            .angvel(Vec3::new(1.0, 0.5, 3.0))
+            .gyroscopic_forces_enabled(gyroscopic)
+            .can_sleep(false),
     );
     let shape = || if capsules { ColliderBuilder::capsule_y(0.2, 0.03) } else { ColliderBuilder::ball(0.1) };
     colliders.insert_with_parent(shape().density(1000.0), a, &mut bodies);
@@ -46,7 +50,21 @@ fn drift(capsules: bool, linked: bool, motors: bool, gyroscopic: bool) -> (f64, 
     let mut start: Option<(glam::DVec3, glam::DVec3)> = None;
     // One second of motion, whatever the step.
     for _ in 0..(1.0 / params.dt).round() as usize {
-        pipeline.step(Vec3::ZERO, &params, &mut islands, &mut broad, &mut narrow, &mut bodies, &mut colliders, &mut joints, &mut multibody, &mut soft, &mut ccd, &(), &());
+        pipeline.step(
+            Vec3::ZERO,
+            &params,
+            &mut islands,
+            &mut broad,
+            &mut narrow,
+            &mut bodies,
+            &mut colliders,
+            &mut joints,
+            &mut multibody,
+            &mut soft,
+            &mut ccd,
+            &(),
+            &(),
+        );
         let (mut p, mut l, mut scale) = (glam::DVec3::ZERO, glam::DVec3::ZERO, 0.0);
         for h in [a, b] {
             let rb = &bodies[h];
@@ -82,9 +100,7 @@ fn main() {
         let shape = if capsules { "capsules" } else { "balls" };
         for (linked, motors, gyroscopic) in [(true, true, true), (true, true, false), (true, false, true), (false, false, true)] {
             let (p, l) = drift(capsules, linked, motors, gyroscopic);
-            println!(
-                "{shape:8}: linked {linked:5}, motors {motors:5}, gyroscopic {gyroscopic:5}: linear drift {p:.2e}, angular drift {l:.2e}"
-            );
+            println!("{shape:8}: linked {linked:5}, motors {motors:5}, gyroscopic {gyroscopic:5}: linear drift {p:.2e}, angular drift {l:.2e}");
         }
     }
 }

@@ -19,6 +19,14 @@ fn main() {
         }
         let t4 = Instant::now();
         let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
-        println!("load {:.2} ms, prepare {:.2} ms, new {:.2} ms, step {:.2} ms ({:.1} us/frame, {:.2} substeps)", ms(t0, t1), ms(t1, t2), ms(t2, t3), ms(t3, t4), ms(t3, t4) * 1e3 / (p.frame_count() - 1) as f64, sim.substeps_used() as f64 / (p.frame_count() - 1) as f64);
+        println!(
+            "load {:.2} ms, prepare {:.2} ms, new {:.2} ms, step {:.2} ms ({:.1} us/frame, {:.2} substeps)",
+            ms(t0, t1),
+            ms(t1, t2),
+            ms(t2, t3),
+            ms(t3, t4),
+            ms(t3, t4) * 1e3 / (p.frame_count() - 1) as f64,
+            sim.substeps_used() as f64 / (p.frame_count() - 1) as f64
+        );
     }
 }

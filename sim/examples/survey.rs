@@ -3,7 +3,7 @@
 //! `cargo run -p mocapsim-sim --example survey -- [--paper] [--scale S] [--kf K] FILE...`
 
 use mocapsim_bvh::{Capture, CaptureOptions};
-use mocapsim_sim::{run, BodyModel, ControllerKind, PreparedCapture, Record, SimConfig};
+use mocapsim_sim::{BodyModel, ControllerKind, PreparedCapture, Record, SimConfig, run};
 
 fn main() {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
@@ -64,7 +64,9 @@ fn main() {
                         out.info.mean_substeps,
                         out.info.ground_colliders,
                     );
-                    if let Some(w) = &m.worst { println!("    worst {} at {} e2={:.4}", w.joint, w.frame, w.sq_err); }
+                    if let Some(w) = &m.worst {
+                        println!("    worst {} at {} e2={:.4}", w.joint, w.frame, w.sq_err);
+                    }
                 }
                 Err(e) => println!("{file} {}: {e}", model.name()),
             }

@@ -18,7 +18,7 @@
 //! it. A mass given for it is added as a point mass there, so the paper's zombie masses keep
 //! their meaning.
 
-use crate::anthropometry::{segment_masses, Segment};
+use crate::anthropometry::{Segment, segment_masses};
 use crate::config::{BodyModel, ControllerKind, DEFAULT_SEGMENT_MASS};
 use crate::prepared::PreparedCapture;
 use crate::setup::{ConfigError, RunSetup};
@@ -165,6 +165,7 @@ impl BodyPlan {
         let mut body_of_joint = vec![None; n];
         let mut reference = Vec::with_capacity(n);
         // Parents precede children, so a joint's parent point is known when it is reached.
+        #[expect(clippy::needless_range_loop, reason = "`j` indexes the capture's joint tables and the plan's together")]
         for j in 0..n {
             let mass = setup.joints[j].mass;
             if merged(j) {
@@ -289,7 +290,10 @@ pub fn heel_point(body: &BodySpec, capture: &PreparedCapture, setup: &RunSetup) 
         return None;
     }
     let floor = ground.floor;
-    let k = setup.frames.clone().min_by(|&a, &b| floor.height_of(capture.positions(a)[ankle]).total_cmp(&floor.height_of(capture.positions(b)[ankle])))?;
+    let k = setup
+        .frames
+        .clone()
+        .min_by(|&a, &b| floor.height_of(capture.positions(a)[ankle]).total_cmp(&floor.height_of(capture.positions(b)[ankle])))?;
     let p = capture.positions(k);
     let heel = p[ankle] - floor.height_of(p[ankle]) * floor.normal;
     let origin = (p[ankle] + p[body.joint]) * 0.5;

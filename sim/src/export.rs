@@ -26,7 +26,7 @@
 use crate::prepared::PreparedCapture;
 use crate::run::RunOutput;
 use glam::{DMat3, DQuat, DVec3, EulerRot};
-use mocapsim_bvh::{channel_rotation, Axis, Bvh, Capture, Channel, Joint, Motion, Skeleton};
+use mocapsim_bvh::{Axis, Bvh, Capture, Channel, Joint, Motion, Skeleton, channel_rotation};
 use rapier3d::na;
 
 /// Why a simulated run cannot be exported.
@@ -304,8 +304,7 @@ pub fn simulated_bvh(capture: &Capture, prepared: &PreparedCapture, output: &Run
         }
         exported_row(&new_sk, &locals, &mut values);
     }
-    let motion = Motion::new(bvh.motion.frame_time(), new_sk.channel_count(), values)
-        .ok_or_else(|| ExportError::Mismatch("channel count".into()))?;
+    let motion = Motion::new(bvh.motion.frame_time(), new_sk.channel_count(), values).ok_or_else(|| ExportError::Mismatch("channel count".into()))?;
     Ok(Bvh { skeleton: new_sk, motion })
 }
 

@@ -44,9 +44,8 @@ pub fn compare_runs(base: &RunOutput, other: &RunOutput, names: &[String], dt: f
         .iter()
         .enumerate()
         .map(|(i, &joint)| {
-            let (f, t) = (0..frames).fold((0.0, 0.0), |(f, t), k| {
-                (f + (wa[k][i].0 - wb[k][i].0).length_squared(), t + (wa[k][i].1 - wb[k][i].1).length_squared())
-            });
+            let (f, t) = (0..frames)
+                .fold((0.0, 0.0), |(f, t), k| (f + (wa[k][i].0 - wb[k][i].0).length_squared(), t + (wa[k][i].1 - wb[k][i].1).length_squared()));
             JointDiff { name: names[joint].clone(), force_sq_diff: f / frames as f64, torque_sq_diff: t / frames as f64 }
         })
         .collect();

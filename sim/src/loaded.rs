@@ -19,7 +19,7 @@
 
 use crate::config::SimConfig;
 use crate::prepared::PreparedCapture;
-use crate::run::{run_with_progress, Record, RunOutput};
+use crate::run::{Record, RunOutput, run_with_progress};
 use crate::setup::ConfigError;
 use mocapsim_bvh::{BvhError, Capture, CaptureOptions, FrameCount, PositionChannels, TPosePolicy};
 use std::path::PathBuf;

@@ -2,7 +2,7 @@
 //! and shared by every run on it (the tuner runs hundreds).
 
 use glam::{DQuat, DVec3};
-use mocapsim_bvh::{sample_poses, units_from, up_axis_from, Axis, Capture, Pose, UnitGuess, UpAxis};
+use mocapsim_bvh::{Axis, Capture, Pose, UnitGuess, UpAxis, sample_poses, units_from, up_axis_from};
 
 /// A joint whose local translation strays more than this fraction of the figure's height from
 /// its first value is floating.
@@ -74,10 +74,7 @@ impl PreparedCapture {
             rotations.extend(entries.iter().map(|&e| pose.rotations[e]));
         }
         let first_row = if range.is_empty() { None } else { Some(capture.bvh.motion.frame(range.start)) };
-        let bone_offset: Vec<DVec3> = entries
-            .iter()
-            .map(|&e| first_row.map_or(sk.joint(e).offset, |row| kin.local_transform(e, row).0))
-            .collect();
+        let bone_offset: Vec<DVec3> = entries.iter().map(|&e| first_row.map_or(sk.joint(e).offset, |row| kin.local_transform(e, row).0)).collect();
         let samples = sample_poses(&kin);
         let up_guess = up_axis_from(&capture.bvh, &samples);
         let floating = entries
@@ -153,11 +150,7 @@ impl PreparedCapture {
     pub fn lowest_point(&self, up: UpAxis) -> Option<(f64, usize, usize)> {
         let u = up.vector();
         let n = self.names.len().max(1);
-        self.positions
-            .iter()
-            .enumerate()
-            .map(|(i, p)| (p.dot(u), i % n, i / n))
-            .min_by(|a, b| a.0.total_cmp(&b.0))
+        self.positions.iter().enumerate().map(|(i, p)| (p.dot(u), i % n, i / n)).min_by(|a, b| a.0.total_cmp(&b.0))
     }
 
     /// The figure's height in file units (95th percentile over frames along the guessed up).

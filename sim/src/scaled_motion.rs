@@ -107,8 +107,8 @@ mod tests {
             let (p, r) = arm(0.05 * f as f64);
             unit.advance(&p, &r, &[1.0; 3]);
             fast.advance(&p, &r, &[1.0, 1.5, 1.0]);
-            for j in 0..3 {
-                assert!(unit.positions[j].distance(p[j]) < 1e-12);
+            for (simulated, captured) in unit.positions.iter().zip(&p) {
+                assert!(simulated.distance(*captured) < 1e-12);
             }
             let bent = fast.rotations[1].to_axis_angle().1;
             assert!((bent - 1.5 * 0.05 * f as f64).abs() < 1e-9, "{bent}");

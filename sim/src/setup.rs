@@ -2,12 +2,12 @@
 //! Every error names the configuration key at fault. The checks that need no capture are
 //! [`SimConfig::validate`]'s; this module adds those that do (joint names, frame ranges).
 
-use crate::config::{BodyModel, ControlParams, ControllerKind, FloorFit, SimConfig};
-use crate::floor::{fit_floor, FloorPlane};
 use crate::central_difference::CentralDifference;
+use crate::config::{BodyModel, ControlParams, ControllerKind, FloorFit, SimConfig};
+use crate::floor::{FloorPlane, fit_floor};
 use crate::prepared::PreparedCapture;
 use crate::space::SimSpace;
-use crate::validate::{check_kf, SettingError};
+use crate::validate::{SettingError, check_kf};
 use glam::DVec3;
 use std::ops::{Range, RangeInclusive};
 

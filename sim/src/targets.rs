@@ -218,8 +218,7 @@ impl Targets {
         let has_velocities = match (next.rotations, &mut self.scaled) {
             (Some(rotations), Some(ScaledPose { motion, parent })) => {
                 motion.advance(next.positions, rotations, &turning_scales(setup, parent, frame));
-                let scaled =
-                    JointFrame { positions: &motion.positions, rotations: Some(&motion.rotations), velocities: None };
+                let scaled = JointFrame { positions: &motion.positions, rotations: Some(&motion.rotations), velocities: None };
                 // Unlike the starting frame's, these targets also keep the `Kvc·Kv` velocity scale
                 // on top of the scaled pose, as they always have: every figure was measured so.
                 Targeting { setup, plan, aim, dt, scale_velocities: true }.fill(&scaled, Some(current), frame, out);

@@ -2,8 +2,8 @@
 //! the tuner and the viewer refuse a bad value before any file is read. The checks that need
 //! the capture (joint names, frame ranges) are [`crate::RunSetup::new`]'s.
 
-use crate::central_difference::{is_valid_order, ORDERS};
-use crate::config::{critical_kp, BodyModel, ControllerKind, SimConfig};
+use crate::central_difference::{ORDERS, is_valid_order};
+use crate::config::{BodyModel, ControllerKind, SimConfig, critical_kp};
 use crate::setup::MAX_SUBSTEPS;
 
 /// What is wrong with a number.

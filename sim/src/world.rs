@@ -87,14 +87,16 @@ impl SkeletonWorld {
             (kp * LINK_MOTOR_GAIN * LINK_MOTOR_GAIN, kf * LINK_MOTOR_GAIN)
         });
         let up = setup.space.up_vector();
-        let mut params = IntegrationParameters::default();
-        params.dt = dt;
-        params.num_solver_iterations = setup.substeps.for_rotation(0.0);
-        params.num_internal_pgs_iterations = PGS_ITERATIONS;
-        // Rapier's tolerances are in metres; scale them with the figure (BVH units are ~17× larger).
-        params.length_unit = (setup.figure_height / 1.7) as f32;
-        // The ground is a half-space, which nothing can tunnel through; CCD would only cost time.
-        params.max_ccd_substeps = 0;
+        let mut params = IntegrationParameters {
+            dt,
+            num_solver_iterations: setup.substeps.for_rotation(0.0),
+            num_internal_pgs_iterations: PGS_ITERATIONS,
+            // Rapier's tolerances are in metres; scale them with the figure (BVH units are ~17× larger).
+            length_unit: (setup.figure_height / 1.7) as f32,
+            // The ground is a half-space, which nothing can tunnel through; CCD would only cost time.
+            max_ccd_substeps: 0,
+            ..IntegrationParameters::default()
+        };
         if setup.torque.is_some() {
             // Under `torque` the ground carries the figure's weight: Rapier's default static
             // contact spring (60 Hz) lets the feet sink 7 mm into it (02_01); 300 Hz keeps them
@@ -102,11 +104,7 @@ impl SkeletonWorld {
             params.static_contact_softness.natural_frequency = TORQUE_GROUND_FREQUENCY;
             params.contact_softness.natural_frequency = TORQUE_GROUND_FREQUENCY;
         }
-        let mut physics = PhysicsWorld {
-            gravity: -up * setup.gravity as f32,
-            integration_parameters: params,
-            ..PhysicsWorld::default()
-        };
+        let mut physics = PhysicsWorld { gravity: -up * setup.gravity as f32, integration_parameters: params, ..PhysicsWorld::default() };
         let mut handles = Vec::with_capacity(plan.bodies.len());
         for (spec, init) in plan.bodies.iter().zip(initial) {
             let origin = init.com - init.rotation * spec.local_com();
@@ -152,11 +150,8 @@ impl SkeletonWorld {
                     .contacts_enabled(false)
                     .into()
             } else {
-                let mut joint: GenericJoint = SphericalJointBuilder::new()
-                    .local_anchor1(link.parent_anchor)
-                    .local_anchor2(link.child_anchor)
-                    .contacts_enabled(false)
-                    .into();
+                let mut joint: GenericJoint =
+                    SphericalJointBuilder::new().local_anchor1(link.parent_anchor).local_anchor2(link.child_anchor).contacts_enabled(false).into();
                 if let Some((stiffness, damping)) = motors.filter(|_| plan.bodies[link.child].controlled) {
                     let relative = initial[link.parent].rotation.inverse() * initial[link.child].rotation;
                     joint.set_local_frame1(Pose::from_parts(link.parent_anchor, relative));

@@ -2,7 +2,7 @@
 //! for joint names lists the valid ones; never a panic.
 
 use mocapsim_bvh::{Capture, CaptureOptions};
-use mocapsim_sim::{run, KvScale, PreparedCapture, Record, Scenario, SimConfig};
+use mocapsim_sim::{KvScale, PreparedCapture, Record, Scenario, SimConfig, run};
 use std::path::Path;
 
 fn capture() -> PreparedCapture {

@@ -4,8 +4,8 @@
 //! missed one lets a run diverge or open its joints on a jump no body can follow.
 
 use mocapsim_bvh::{Capture, CaptureOptions};
-use mocapsim_sim::cuts::find_cuts;
 use mocapsim_sim::PreparedCapture;
+use mocapsim_sim::cuts::find_cuts;
 use std::path::PathBuf;
 
 fn shared(dir: &str) -> Option<PathBuf> {

@@ -2,7 +2,7 @@
 //! the runs happen one after another or on several threads at once.
 
 use mocapsim_bvh::{Capture, CaptureOptions};
-use mocapsim_sim::{run, BodyModel, ControllerKind, Metrics, PreparedCapture, Record, SimConfig};
+use mocapsim_sim::{BodyModel, ControllerKind, Metrics, PreparedCapture, Record, SimConfig, run};
 
 fn capture() -> PreparedCapture {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../fixtures/bvh/141_02.bvh");
@@ -18,7 +18,9 @@ fn bits(m: &Metrics) -> Vec<u64> {
 #[test]
 fn repeated_runs_are_bit_identical_on_one_thread_or_many() {
     let capture = capture();
-    for (model, controller) in [(BodyModel::Constrained, ControllerKind::Pd), (BodyModel::Skeleton, ControllerKind::Paper), (BodyModel::Constrained, ControllerKind::Torque)] {
+    for (model, controller) in
+        [(BodyModel::Constrained, ControllerKind::Pd), (BodyModel::Skeleton, ControllerKind::Paper), (BodyModel::Constrained, ControllerKind::Torque)]
+    {
         let config = SimConfig { model, controller, ..SimConfig::default() };
         let first = bits(&run(&capture, &config, Record::default()).unwrap().metrics);
         assert_eq!(first, bits(&run(&capture, &config, Record::default()).unwrap().metrics));

@@ -8,7 +8,7 @@
 use glam::DVec3;
 use mocapsim_bvh::{Bvh, Capture, CaptureOptions, Kinematics, PositionChannels, TPosePolicy};
 use mocapsim_sim::export::simulated_bvh;
-use mocapsim_sim::{run, BodyModel, PreparedCapture, Record, SimConfig};
+use mocapsim_sim::{BodyModel, PreparedCapture, Record, SimConfig, run};
 use std::path::PathBuf;
 
 #[test]

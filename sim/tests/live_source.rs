@@ -2,7 +2,7 @@
 //! velocities) tracks about as well as the whole-file run with central differences.
 
 use mocapsim_bvh::{Capture, CaptureOptions};
-use mocapsim_sim::{run, JointFrame, PreparedCapture, Record, SimConfig, Simulation};
+use mocapsim_sim::{JointFrame, PreparedCapture, Record, SimConfig, Simulation, run};
 
 #[test]
 fn a_live_source_without_velocities_is_tracked() {

@@ -3,11 +3,12 @@
 //! run away) or if less or more than one frame's force is applied.
 
 use mocapsim_bvh::{Bvh, Capture, CaptureOptions, TPosePolicy};
-use mocapsim_sim::{run, BodyModel, ControllerKind, PreparedCapture, Record, SimConfig};
+use mocapsim_sim::{BodyModel, ControllerKind, PreparedCapture, Record, SimConfig, run};
 
 /// A one-joint capture moving along x as `x(t)`, sampled every `dt`.
 fn one_body(frames: usize, dt: f64, x: impl Fn(f64) -> f64) -> PreparedCapture {
-    let mut text = String::from("HIERARCHY\nROOT Ball\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\nEnd Site\n{\nOFFSET 0 1 0\n}\n}\nMOTION\n");
+    let mut text =
+        String::from("HIERARCHY\nROOT Ball\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\nEnd Site\n{\nOFFSET 0 1 0\n}\n}\nMOTION\n");
     text += &format!("Frames: {frames}\nFrame Time: {dt}\n");
     for f in 0..frames {
         text += &format!("{} 1 0\n", x(f as f64 * dt));

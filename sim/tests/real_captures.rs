@@ -4,7 +4,7 @@
 //! capture. Runs on the bundled captures always, and on the shared collection when present.
 
 use mocapsim_bvh::{Capture, CaptureOptions};
-use mocapsim_sim::{run, BodyModel, ControllerKind, PreparedCapture, Record, SimConfig};
+use mocapsim_sim::{BodyModel, ControllerKind, PreparedCapture, Record, SimConfig, run};
 use std::path::PathBuf;
 
 fn load(path: &std::path::Path) -> PreparedCapture {

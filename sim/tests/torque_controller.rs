@@ -6,8 +6,8 @@
 //! be a puppet again (or a figure that cannot stand), whatever its tracking error.
 
 use glam::DVec3;
-use mocapsim_bvh::{write_bvh, Bvh, Capture, CaptureOptions, Motion, TPosePolicy};
-use mocapsim_sim::{run, BodyModel, ControllerKind, JointFrame, PreparedCapture, Record, SimConfig, Simulation};
+use mocapsim_bvh::{Bvh, Capture, CaptureOptions, Motion, TPosePolicy, write_bvh};
+use mocapsim_sim::{BodyModel, ControllerKind, JointFrame, PreparedCapture, Record, SimConfig, Simulation, run};
 
 fn fixture(name: &str) -> PreparedCapture {
     let path = format!("{}/../fixtures/bvh/{name}.bvh", env!("CARGO_MANIFEST_DIR"));

@@ -1,13 +1,13 @@
 //! `mocapsim compare`: how the forces and torques on each body change between two scenarios
 //! (the paper's Table 3).
 
+use super::CliError;
 use super::capture_args::CaptureArgs;
-use super::csv_out::{write_csv, CsvRow};
+use super::csv_out::{CsvRow, write_csv};
 use super::numbers::Exact;
 use super::simulate::simulate_capture;
-use super::CliError;
-use mocapsim::output::{write_bytes, write_file, Overwrite};
-use mocapsim::sim::forces::{compare_runs, JointDiff};
+use mocapsim::output::{Overwrite, write_bytes, write_file};
+use mocapsim::sim::forces::{JointDiff, compare_runs};
 use mocapsim::sim::{LengthUnit, Record, Scenario, SimulatedRun};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -78,7 +78,12 @@ pub fn run_compare(args: CompareArgs) -> Result<(), CliError> {
         LengthUnit::BvhUnit => ("kg·unit/s²".to_string(), "kg·unit²/s²".to_string()),
     };
     let frames = a.output.momenta.len().min(b.output.momenta.len()).saturating_sub(1);
-    println!("{} vs {} on {} ({frames} frames; forces in {force_unit}, torques in {torque_unit})", args.base.display(), args.other.display(), args.capture.file.display());
+    println!(
+        "{} vs {} on {} ({frames} frames; forces in {force_unit}, torques in {torque_unit})",
+        args.base.display(),
+        args.other.display(),
+        args.capture.file.display()
+    );
     println!("{:<22} {:>16} {:>16}", "joint", "F̄² diff", "τ̄² diff");
     for d in &diffs {
         println!("{:<22} {:>16.6} {:>16.6}", d.name, d.force_sq_diff, d.torque_sq_diff);
@@ -104,7 +109,8 @@ pub fn run_compare(args: CompareArgs) -> Result<(), CliError> {
         write_bytes(path, overwrite, &inputs, format!("{text}\n").as_bytes())?;
     }
     if let Some(path) = &args.csv {
-        let rows = diffs.iter().map(|d| CompareRow { joint: &d.name, force_sq_diff: Exact(d.force_sq_diff), torque_sq_diff: Exact(d.torque_sq_diff) });
+        let rows =
+            diffs.iter().map(|d| CompareRow { joint: &d.name, force_sq_diff: Exact(d.force_sq_diff), torque_sq_diff: Exact(d.torque_sq_diff) });
         write_file(path, overwrite, &inputs, |w| write_csv(w, rows))?;
     }
     Ok(())

@@ -1,8 +1,8 @@
 //! `mocapsim info`: what a capture holds and how mocapsim reads it.
 
+use super::CliError;
 use super::capture_args::CaptureArgs;
 use super::numbers::exact;
-use super::CliError;
 use mocapsim::bvh::{Capture, JointKind, PositionChannels, TPoseCheck, UnitGuess, UpAxis};
 use mocapsim::sim::floor::fit_floor;
 use mocapsim::sim::{FloorFit, FloorPlane, PreparedCapture};
@@ -139,13 +139,7 @@ fn report(capture: &Capture, file: String) -> InfoReport {
 
 fn print_text(r: &InfoReport) {
     println!("file:        {}", r.file);
-    println!(
-        "frames:      {} (frame time {} s, {:.3} fps, duration {:.3} s)",
-        r.frames,
-        exact(r.frame_time),
-        r.fps,
-        r.duration_s
-    );
+    println!("frames:      {} (frame time {} s, {:.3} fps, duration {:.3} s)", r.frames, exact(r.frame_time), r.fps, r.duration_s);
     println!("hierarchy:   {} joints, {} End Sites, {} channels", r.joint_count, r.end_site_count, r.channel_count);
     let t = &r.tpose;
     let verdict = match (t.check.detected, t.dropped) {
@@ -169,11 +163,7 @@ fn print_text(r: &InfoReport) {
         r.units.height_units,
         r.height_m
     );
-    let rules: Vec<String> = r
-        .joints
-        .iter()
-        .filter_map(|j| j.position_channels.map(|rule| format!("{} {rule}", j.name)))
-        .collect();
+    let rules: Vec<String> = r.joints.iter().filter_map(|j| j.position_channels.map(|rule| format!("{} {rule}", j.name))).collect();
     let rules = if rules.is_empty() { "none in this file".to_string() } else { rules.join(", ") };
     println!("position channels: {} -> {rules}", r.position_channels);
     for (name, f) in [("lowest", &r.floor.lowest), ("stance", &r.floor.stance)] {

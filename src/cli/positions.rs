@@ -1,10 +1,10 @@
 //! `mocapsim positions`: world positions of every joint per frame.
 
+use super::CliError;
 use super::capture_args::CaptureArgs;
 use super::positions_csv::write_positions_csv;
-use super::CliError;
 use mocapsim::bvh::{Capture, Pose};
-use mocapsim::output::{write_file, Overwrite};
+use mocapsim::output::{Overwrite, write_file};
 use serde::Serialize;
 use std::io::Write;
 use std::path::PathBuf;

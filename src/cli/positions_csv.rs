@@ -1,7 +1,7 @@
 //! The joint-positions CSV layout shared by `positions` and `simulate --positions-out`:
 //! `frame,time,joint,x,y,z`, one row per frame and joint, file frame numbers, BVH units.
 
-use super::csv_out::{write_csv, CsvRow};
+use super::csv_out::{CsvRow, write_csv};
 use super::numbers::Exact;
 use serde::Serialize;
 use std::io::{self, Write};

@@ -1,13 +1,13 @@
 //! `mocapsim render`: stills of chosen frames, the capture's ghost and the simulated bodies
 //! overlaid, one panel per frame side by side, without a window.
 
+use super::CliError;
 use super::capture_args::CaptureArgs;
 use super::sim_args::SimArgs;
-use super::CliError;
-use mocapsim::output::{check_destination, Overwrite};
-use mocapsim::viewer::panels::{frame_indices, render_panels, PanelsError};
-use mocapsim::viewer::render::{write_png, Headless, RenderError};
+use mocapsim::output::{Overwrite, check_destination};
 use mocapsim::viewer::SimBackend;
+use mocapsim::viewer::panels::{PanelsError, frame_indices, render_panels};
+use mocapsim::viewer::render::{Headless, RenderError, write_png};
 use std::path::PathBuf;
 
 /// Arguments of `mocapsim render`. The simulation's own frame range is `--sim-frames` here,
@@ -65,7 +65,11 @@ pub fn run_render(args: RenderArgs) -> Result<(), CliError> {
     let motion = backend.current().map_err(CliError::Failed)?.prepared.file_frames();
     if let Some(&bad) = args.stills.iter().find(|f| !motion.contains(f)) {
         let last = motion.end.saturating_sub(1);
-        return Err(CliError::BadInput(format!("--frames: frame {bad} is not a motion frame of {}; its motion frames are {}..={last}", args.capture.file.display(), motion.start)));
+        return Err(CliError::BadInput(format!(
+            "--frames: frame {bad} is not a motion frame of {}; its motion frames are {}..={last}",
+            args.capture.file.display(),
+            motion.start
+        )));
     }
     let playback = backend.playback(&config).map_err(|e| CliError::BadInput(format!("{}{e}", args.sim.source())))?;
     frame_indices(&playback, &args.stills).map_err(panels_error)?;

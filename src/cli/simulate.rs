@@ -1,14 +1,14 @@
 //! `mocapsim simulate`: a capture in, a simulated copy out, with its error metrics.
 
+use super::CliError;
 use super::capture_args::CaptureArgs;
-use super::csv_out::{write_csv, CsvRow};
-use super::numbers::{exact, Exact};
+use super::csv_out::{CsvRow, write_csv};
+use super::numbers::{Exact, exact};
 use super::positions_csv::write_positions_csv;
 use super::sim_args::SimArgs;
-use super::CliError;
-use mocapsim::sim::export::simulated_bvh;
-use mocapsim::output::{write_bytes, write_file, Overwrite};
+use mocapsim::output::{Overwrite, write_bytes, write_file};
 use mocapsim::plot::{LinePlot, Series};
+use mocapsim::sim::export::simulated_bvh;
 use mocapsim::sim::{ControllerKind, MetricsDoc, PreparedCapture, Record, RunOutput, SimConfig, SimulatedRun};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -60,7 +60,16 @@ pub fn simulate_capture(capture: &CaptureArgs, config: &SimConfig, record: Recor
 fn print_table(out: &RunOutput, file: &Path) {
     let i = &out.info;
     let m = &out.metrics;
-    println!("{}: {} model, {} controller (kf {}, kvc {}, n {}{})", file.display(), i.model.name(), i.controller.name(), exact(i.kf), exact(i.kvc), i.order, if i.controller != ControllerKind::Paper { format!(", kp {}", exact(i.kp)) } else { String::new() });
+    println!(
+        "{}: {} model, {} controller (kf {}, kvc {}, n {}{})",
+        file.display(),
+        i.model.name(),
+        i.controller.name(),
+        exact(i.kf),
+        exact(i.kvc),
+        i.order,
+        if i.controller != ControllerKind::Paper { format!(", kp {}", exact(i.kp)) } else { String::new() }
+    );
     println!(
         "  {} bodies, {} links ({} fixed); joints without a body of their own: {}",
         i.bodies,
@@ -75,7 +84,13 @@ fn print_table(out: &RunOutput, file: &Path) {
                 "given" => "as given",
                 _ => "lowest joint",
             };
-            format!("floor at {} = {:.4} units under the start ({how}, tilt {:.2}°), ground plane {:.4} units", i.up.label(), f, i.floor_tilt_deg.unwrap_or(0.0), g)
+            format!(
+                "floor at {} = {:.4} units under the start ({how}, tilt {:.2}°), ground plane {:.4} units",
+                i.up.label(),
+                f,
+                i.floor_tilt_deg.unwrap_or(0.0),
+                g
+            )
         }
         _ => "no ground".to_string(),
     };
@@ -139,7 +154,8 @@ fn print_table(out: &RunOutput, file: &Path) {
             p.capture.penetration_mm, p.capture.float_mm, p.capture.skate_mm
         );
     }
-    let limited: Vec<String> = m.joints.iter().filter(|j| j.torque_limited_frames > 0).map(|j| format!("{} ({} frames)", j.name, j.torque_limited_frames)).collect();
+    let limited: Vec<String> =
+        m.joints.iter().filter(|j| j.torque_limited_frames > 0).map(|j| format!("{} ({} frames)", j.name, j.torque_limited_frames)).collect();
     if !limited.is_empty() {
         println!("torque limit hit        {}", limited.join(", "));
     }
@@ -195,18 +211,21 @@ fn write_trace(path: &Path, out: &RunOutput, prepared: &PreparedCapture, overwri
 /// The error plot: the mean over joints and a few joints against frame.
 fn error_plot(out: &RunOutput, prepared: &PreparedCapture, joints: &[String], file: &Path) -> Result<LinePlot, CliError> {
     let frames = &out.frames[1..];
-    let mean: Vec<(f64, f64)> = frames.iter().zip(&out.trace).map(|(&f, row)| (f as f64, row.iter().map(|&e| f64::from(e)).sum::<f64>() / row.len().max(1) as f64)).collect();
+    let mean: Vec<(f64, f64)> =
+        frames.iter().zip(&out.trace).map(|(&f, row)| (f as f64, row.iter().map(|&e| f64::from(e)).sum::<f64>() / row.len().max(1) as f64)).collect();
     let mut picks: Vec<usize> = Vec::new();
     for name in joints {
-        let j = prepared.find(name).ok_or_else(|| CliError::BadInput(format!("--plot-joint: unknown joint `{name}`; valid joint names: {}", prepared.names.join(", "))))?;
+        let j = prepared
+            .find(name)
+            .ok_or_else(|| CliError::BadInput(format!("--plot-joint: unknown joint `{name}`; valid joint names: {}", prepared.names.join(", "))))?;
         picks.push(j);
     }
     if joints.is_empty() {
         picks.push(0);
-        if let Some(w) = out.metrics.worst.as_ref().and_then(|w| prepared.find(&w.joint)) {
-            if w != 0 {
-                picks.push(w);
-            }
+        if let Some(w) = out.metrics.worst.as_ref().and_then(|w| prepared.find(&w.joint))
+            && w != 0
+        {
+            picks.push(w);
         }
     }
     let mut series = vec![Series::new("mean over joints", mean)];
@@ -246,7 +265,13 @@ impl OutFormat {
 
 /// The simulated motion as glTF: metres, +Y up, the simulated frames only (a T-pose frame the
 /// BVH export keeps for its numbering is left out).
-fn gltf_export(bvh: &mocapsim::bvh::Bvh, prepared: &PreparedCapture, out: &RunOutput, config: &SimConfig, format: OutFormat) -> Result<Vec<u8>, mocapsim::gltf::GltfError> {
+fn gltf_export(
+    bvh: &mocapsim::bvh::Bvh,
+    prepared: &PreparedCapture,
+    out: &RunOutput,
+    config: &SimConfig,
+    format: OutFormat,
+) -> Result<Vec<u8>, mocapsim::gltf::GltfError> {
     let kin = mocapsim::bvh::Kinematics::new(bvh, config.position_channels);
     let total = bvh.motion.frame_count();
     let first = total.saturating_sub(out.frames.len());
@@ -267,11 +292,8 @@ fn gltf_export(bvh: &mocapsim::bvh::Bvh, prepared: &PreparedCapture, out: &RunOu
 pub fn run_simulate(args: SimulateArgs) -> Result<(), CliError> {
     let started = Instant::now();
     let config = args.sim.config()?;
-    let record = Record {
-        trace: args.trace.is_some() || args.plot.is_some(),
-        poses: args.positions_out.is_some() || args.out.is_some(),
-        momenta: false,
-    };
+    let record =
+        Record { trace: args.trace.is_some() || args.plot.is_some(), poses: args.positions_out.is_some() || args.out.is_some(), momenta: false };
     let overwrite = Overwrite::if_forced(args.force);
     let file = args.capture.file.clone();
     let inputs = args.sim.inputs(&file);

@@ -1,17 +1,17 @@
 //! `mocapsim tune`: the paper's Algorithm 1 (or Nelder–Mead) over one or more captures.
 
-use super::capture_args::{PositionChannelsArg, TPoseArg};
-use super::csv_out::{write_csv, CsvRow};
-use super::numbers::{exact, Exact};
-use super::sim_args::SimArgs;
 use super::CliError;
+use super::capture_args::{PositionChannelsArg, TPoseArg};
+use super::csv_out::{CsvRow, write_csv};
+use super::numbers::{Exact, exact};
+use super::sim_args::SimArgs;
 use indicatif::{ProgressBar, ProgressStyle};
-use mocapsim::output::{write_bytes, write_file, Overwrite};
+use mocapsim::output::{Overwrite, write_bytes, write_file};
 use mocapsim::plot::{LinePlot, Series};
 use mocapsim::sim::{CaptureSource, PreparedCapture};
 use mocapsim::tune::{
-    tune, tuned_params, Control, Evaluation, Failure, JobFacts, Method, MethodChoice, MethodRun, TuneConfig, TuneConfigError,
-    TuneOutcome, DEFAULT_MAX_ORDER, DEFAULT_POINTS, DEFAULT_RUNS, DEFAULT_SEED, DEFAULT_STEP,
+    Control, DEFAULT_MAX_ORDER, DEFAULT_POINTS, DEFAULT_RUNS, DEFAULT_SEED, DEFAULT_STEP, Evaluation, Failure, JobFacts, Method, MethodChoice,
+    MethodRun, TuneConfig, TuneConfigError, TuneOutcome, tune, tuned_params,
 };
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -159,7 +159,13 @@ fn convergence_plot(outcomes: &[(Method, &TuneOutcome)], title: &str) -> LinePlo
             Series::new(m.name(), points)
         })
         .collect();
-    LinePlot { title: format!("Best ē²ρ against simulations: {title}"), x_label: "simulations".into(), y_label: "best mean squared error (BVH units²)".into(), series, log_y: true }
+    LinePlot {
+        title: format!("Best ē²ρ against simulations: {title}"),
+        x_label: "simulations".into(),
+        y_label: "best mean squared error (BVH units²)".into(),
+        series,
+        log_y: true,
+    }
 }
 
 /// Runs `mocapsim tune`.
@@ -212,21 +218,28 @@ pub fn run_tune(args: TuneArgs) -> Result<(), CliError> {
         bar.set_prefix(method.name());
         let best = Mutex::new(f64::INFINITY);
         let on_evaluation = |e: &Evaluation| {
-            if let Some(v) = e.mean_sq_err {
-                if let Ok(mut b) = best.lock() {
-                    if v < *b {
-                        *b = v;
-                        bar.set_message(format!("{v:.6}"));
-                    }
-                }
+            if let Some(v) = e.mean_sq_err
+                && let Ok(mut b) = best.lock()
+                && v < *b
+            {
+                *b = v;
+                bar.set_message(format!("{v:.6}"));
             }
             bar.inc(1);
         };
         let t0 = Instant::now();
-        let outcome = tune(&captures, &config, threads, &Control { stop: &stop, on_evaluation: &on_evaluation }).map_err(|e| CliError::BadInput(e.to_string()))?;
+        let outcome = tune(&captures, &config, threads, &Control { stop: &stop, on_evaluation: &on_evaluation })
+            .map_err(|e| CliError::BadInput(e.to_string()))?;
         bar.finish_and_clear();
         let seconds = t0.elapsed().as_secs_f64();
-        eprintln!("{}: {} simulations in {:.2} s ({:.1}/s) on {threads} thread(s){}", method.name(), outcome.evaluations.len(), seconds, outcome.evaluations.len() as f64 / seconds, if outcome.stopped { ", stopped" } else { "" });
+        eprintln!(
+            "{}: {} simulations in {:.2} s ({:.1}/s) on {threads} thread(s){}",
+            method.name(),
+            outcome.evaluations.len(),
+            seconds,
+            outcome.evaluations.len() as f64 / seconds,
+            if outcome.stopped { ", stopped" } else { "" }
+        );
         runs.push(MethodRun { method, outcome, wall_seconds: seconds });
         if stop.load(Ordering::Relaxed) {
             break;
@@ -238,14 +251,22 @@ pub fn run_tune(args: TuneArgs) -> Result<(), CliError> {
         write_log(path, &views, overwrite, &inputs)?;
     }
     if let Some(path) = &args.plot {
-        let title = args.files.iter().map(|f| f.file_name().map_or_else(|| f.display().to_string(), |n| n.to_string_lossy().into_owned())).collect::<Vec<_>>().join(", ");
+        let title = args
+            .files
+            .iter()
+            .map(|f| f.file_name().map_or_else(|| f.display().to_string(), |n| n.to_string_lossy().into_owned()))
+            .collect::<Vec<_>>()
+            .join(", ");
         let png = convergence_plot(&views, &title).to_png(1000, 560).map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
         write_bytes(path, overwrite, &inputs, &png)?;
     }
-    let facts = JobFacts { files: args.files.iter().map(|f| f.display().to_string()).collect(), threads, wall_seconds: started.elapsed().as_secs_f64() };
+    let facts =
+        JobFacts { files: args.files.iter().map(|f| f.display().to_string()).collect(), threads, wall_seconds: started.elapsed().as_secs_f64() };
     let Some(doc) = tuned_params(&job, &runs, facts) else {
         let failed: usize = runs.iter().map(|r| r.outcome.failures()).sum();
-        return Err(CliError::Failed(format!("every one of the {failed} candidates diverged or was invalid; try a smaller --step or another seed pair (--kf, --kvc)")));
+        return Err(CliError::Failed(format!(
+            "every one of the {failed} candidates diverged or was invalid; try a smaller --step or another seed pair (--kf, --kvc)"
+        )));
     };
     let text = doc.to_json().map_err(|e| CliError::Failed(e.to_string()))?;
     write_bytes(&args.out, overwrite, &inputs, text.as_bytes())?;
@@ -274,7 +295,19 @@ mod tests {
     #[test]
     fn the_log_header_is_the_row_fields() {
         let e = Exact(0.0);
-        let row = PointRow { method: "", index: 0, run: 0, kf: e, kvc: e, order: 3, mean_sq_err: None, var: e, status: "", failed_file: None, failed_frame: None };
+        let row = PointRow {
+            method: "",
+            index: 0,
+            run: 0,
+            kf: e,
+            kvc: e,
+            order: 3,
+            mean_sq_err: None,
+            var: e,
+            status: "",
+            failed_file: None,
+            failed_frame: None,
+        };
         assert_eq!(serde_header(row), PointRow::HEADER);
     }
 }

@@ -1,11 +1,11 @@
 //! `mocapsim view`: the desktop viewer on a capture, with live settings.
 
+use super::CliError;
 use super::capture_args::CaptureArgs;
 use super::sim_args::SimArgs;
-use super::CliError;
-use mocapsim::output::check_destination;
-use mocapsim::viewer::{run_viewer_with, ScreenshotRequest, SimBackend, ViewerOptions};
 use mocapsim::output::Overwrite;
+use mocapsim::output::check_destination;
+use mocapsim::viewer::{ScreenshotRequest, SimBackend, ViewerOptions, run_viewer_with};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 

@@ -1,7 +1,7 @@
 //! What to tune and how.
 
 use crate::nelder_mead::REFINED_ORDERS;
-use mocapsim_sim::{is_valid_order, valid_orders, ControlParams, SettingError, SimConfig, ORDERS};
+use mocapsim_sim::{ControlParams, ORDERS, SettingError, SimConfig, is_valid_order, valid_orders};
 use serde::{Deserialize, Serialize};
 
 /// The search method.

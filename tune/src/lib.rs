@@ -26,15 +26,12 @@ mod objective;
 mod outcome;
 mod tuned;
 
-pub use config::{
-    Method, MethodChoice, TuneConfig, TuneConfigError, DEFAULT_MAX_ORDER, DEFAULT_POINTS, DEFAULT_RUNS, DEFAULT_SEED,
-    DEFAULT_STEP,
-};
-pub use monte_carlo::{best_of, draw_walk, MonteCarloTuner};
+pub use config::{DEFAULT_MAX_ORDER, DEFAULT_POINTS, DEFAULT_RUNS, DEFAULT_SEED, DEFAULT_STEP, Method, MethodChoice, TuneConfig, TuneConfigError};
+pub use monte_carlo::{MonteCarloTuner, best_of, draw_walk};
 pub use nelder_mead::{NelderMeadTuner, REFINED_ORDERS};
 pub use objective::{Candidate, Evaluation, Failure, Objective};
 pub use outcome::{Control, TuneOutcome};
-pub use tuned::{best_of_runs, tuned_params, JobFacts, MethodRun, TunedCandidate, TunedMethod, TunedParams};
+pub use tuned::{JobFacts, MethodRun, TunedCandidate, TunedMethod, TunedParams, best_of_runs, tuned_params};
 
 use mocapsim_sim::PreparedCapture;
 
@@ -63,10 +60,8 @@ pub fn tune(captures: &[PreparedCapture], config: &TuneConfig, threads: usize, c
     if captures.is_empty() {
         return Err(TuneError::NoCapture);
     }
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads.max(1))
-        .build()
-        .map_err(|e| TuneError::Threads { threads, message: e.to_string() })?;
+    let pool =
+        rayon::ThreadPoolBuilder::new().num_threads(threads.max(1)).build().map_err(|e| TuneError::Threads { threads, message: e.to_string() })?;
     let objective = Objective::new(captures, config.base.clone());
     Ok(pool.install(|| match config.method {
         Method::MonteCarlo => MonteCarloTuner::new(objective, config.clone()).run(control),

@@ -1,6 +1,6 @@
 //! The objective: ē²ρ (Eq. 4) of a candidate (Kf, Kvc, n), averaged over one or more captures.
 
-use mocapsim_sim::{run, PreparedCapture, Record, SimConfig};
+use mocapsim_sim::{PreparedCapture, Record, SimConfig, run};
 use serde::{Deserialize, Serialize};
 
 /// A point of the search space.

@@ -5,7 +5,7 @@
 
 use mocapsim_bvh::{Capture, CaptureOptions};
 use mocapsim_sim::{ControllerKind, PreparedCapture, SimConfig};
-use mocapsim_tune::{tune, Control, Evaluation, Method, MonteCarloTuner, Objective, TuneConfig};
+use mocapsim_tune::{Control, Evaluation, Method, MonteCarloTuner, Objective, TuneConfig, tune};
 use std::sync::atomic::AtomicBool;
 
 fn capture(name: &str, frames: [usize; 2]) -> (PreparedCapture, SimConfig) {
@@ -52,8 +52,7 @@ fn diverged_candidates_are_recorded_and_never_chosen() {
     let captures = vec![c];
     // A walk from a stable pair (Kf 200 is below the paper's law's limit of 2/h = 240 at 120 fps)
     // with steps so wide that its later candidates, with Kvc at −49 and below, fly apart.
-    let config =
-        TuneConfig { base, seed_kf: Some(200.0), points: 4, max_order: 3, step: 60.0, seed: 3, ..TuneConfig::default() };
+    let config = TuneConfig { base, seed_kf: Some(200.0), points: 4, max_order: 3, step: 60.0, seed: 3, ..TuneConfig::default() };
     let outcome = run(&captures, &config, 2);
     assert!(outcome.failures() > 0);
     assert!(outcome.failures() < outcome.evaluations.len(), "this walk reaches stable candidates too");

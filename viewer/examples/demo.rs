@@ -27,11 +27,8 @@ fn parse_args() -> Result<Option<ScreenshotRequest>, String> {
         match arg.as_str() {
             "--screenshot-after" => {
                 let v = value()?;
-                let secs: f64 = v
-                    .parse()
-                    .map_err(|_| format!("--screenshot-after: {v:?} is not a number"))?;
-                after =
-                    Some(Duration::try_from_secs_f64(secs).map_err(|e| format!("--screenshot-after: {e}"))?);
+                let secs: f64 = v.parse().map_err(|_| format!("--screenshot-after: {v:?} is not a number"))?;
+                after = Some(Duration::try_from_secs_f64(secs).map_err(|e| format!("--screenshot-after: {e}"))?);
             }
             "--screenshot-out" => out = Some(PathBuf::from(value()?)),
             "-h" | "--help" => return Err(USAGE.into()),
@@ -40,18 +37,8 @@ fn parse_args() -> Result<Option<ScreenshotRequest>, String> {
     }
     match (after, out) {
         (None, None) => Ok(None),
-        (Some(after), Some(path)) => Ok(Some(ScreenshotRequest {
-            after,
-            path,
-            overwrite: Overwrite::Allow,
-            inputs: Vec::new(),
-        })),
-        (None, Some(path)) => Ok(Some(ScreenshotRequest {
-            after: Duration::from_secs(3),
-            path,
-            overwrite: Overwrite::Allow,
-            inputs: Vec::new(),
-        })),
+        (Some(after), Some(path)) => Ok(Some(ScreenshotRequest { after, path, overwrite: Overwrite::Allow, inputs: Vec::new() })),
+        (None, Some(path)) => Ok(Some(ScreenshotRequest { after: Duration::from_secs(3), path, overwrite: Overwrite::Allow, inputs: Vec::new() })),
         (Some(_), None) => Err(format!("--screenshot-after needs --screenshot-out\n{USAGE}")),
     }
 }
@@ -65,14 +52,8 @@ fn main() -> ExitCode {
         }
     };
     // A short delay per frame makes the progress bar visible.
-    let backend = ChainBackend {
-        frames: 150,
-        frame_delay: Duration::from_millis(10),
-    };
-    let options = ViewerOptions {
-        title: "mocapsim".into(),
-        screenshot,
-    };
+    let backend = ChainBackend { frames: 150, frame_delay: Duration::from_millis(10) };
+    let options = ViewerOptions { title: "mocapsim".into(), screenshot };
     match run_viewer_with(Box::new(backend), default_settings(), options) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -26,13 +26,7 @@ const MAX_DISTANCE: f32 = 1.0e4;
 
 impl Default for OrbitCamera {
     fn default() -> OrbitCamera {
-        OrbitCamera {
-            target: Vec3::new(0.0, 1.0, 0.0),
-            yaw: 0.6,
-            pitch: 0.3,
-            distance: 5.0,
-            fov_y: 45f32.to_radians(),
-        }
+        OrbitCamera { target: Vec3::new(0.0, 1.0, 0.0), yaw: 0.6, pitch: 0.3, distance: 5.0, fov_y: 45f32.to_radians() }
     }
 }
 
@@ -51,11 +45,7 @@ impl OrbitCamera {
 
     /// Perspective projection (wgpu depth range 0..1) for `aspect` = width / height.
     pub fn proj(&self, aspect: f32) -> Mat4 {
-        let aspect = if aspect.is_finite() && aspect > 0.0 {
-            aspect
-        } else {
-            1.0
-        };
+        let aspect = if aspect.is_finite() && aspect > 0.0 { aspect } else { 1.0 };
         let near = (self.distance * 0.01).max(0.001);
         let far = self.distance * 100.0 + 100.0;
         // DirectX convention = wgpu clip space: depth 0..1.
@@ -112,11 +102,7 @@ impl OrbitCamera {
         }
         let center = (lo + hi) * 0.5;
         let radius = ((hi - lo).length() * 0.5).max(0.1);
-        let aspect = if aspect.is_finite() && aspect > 0.0 {
-            aspect
-        } else {
-            1.0
-        };
+        let aspect = if aspect.is_finite() && aspect > 0.0 { aspect } else { 1.0 };
         let half_v = self.fov_y * 0.5;
         let half_h = (half_v.tan() * aspect).atan();
         let half = half_v.min(half_h);
@@ -129,10 +115,7 @@ impl OrbitCamera {
         let inv = self.view_proj(aspect).inverse();
         let near = inv.project_point3(ndc.extend(0.0));
         let far = inv.project_point3(ndc.extend(1.0));
-        Ray {
-            origin: near,
-            dir: (far - near).normalize_or(Vec3::NEG_Z),
-        }
+        Ray { origin: near, dir: (far - near).normalize_or(Vec3::NEG_Z) }
     }
 }
 
@@ -143,20 +126,13 @@ mod tests {
     #[test]
     fn framed_points_project_inside_the_view() {
         let mut cam = OrbitCamera::default();
-        let pts = [
-            Vec3::new(-3.0, 0.0, 1.0),
-            Vec3::new(4.0, 2.0, -2.0),
-            Vec3::new(0.5, 5.0, 0.0),
-        ];
+        let pts = [Vec3::new(-3.0, 0.0, 1.0), Vec3::new(4.0, 2.0, -2.0), Vec3::new(0.5, 5.0, 0.0)];
         for aspect in [0.5, 1.0, 2.0] {
             cam.frame_scene(pts, aspect);
             let vp = cam.view_proj(aspect);
             for p in pts {
                 let c = vp.project_point3(p);
-                assert!(
-                    c.x.abs() <= 1.0 && c.y.abs() <= 1.0,
-                    "{p} -> {c} at aspect {aspect}"
-                );
+                assert!(c.x.abs() <= 1.0 && c.y.abs() <= 1.0, "{p} -> {c} at aspect {aspect}");
                 assert!((0.0..=1.0).contains(&c.z));
             }
         }

@@ -69,12 +69,7 @@ pub fn panel_scenes(playback: &Playback, frames: &[usize], size: (u32, u32)) -> 
 }
 
 /// Renders `frames` of `playback` on `gpu`, one `size` panel each, left to right.
-pub fn render_panels(
-    gpu: &Headless,
-    playback: &Playback,
-    frames: &[usize],
-    size: (u32, u32),
-) -> Result<RgbaImage, PanelsError> {
+pub fn render_panels(gpu: &Headless, playback: &Playback, frames: &[usize], size: (u32, u32)) -> Result<RgbaImage, PanelsError> {
     let scenes = panel_scenes(playback, frames, size)?;
     Ok(render_stills_on(gpu, &scenes, size)?)
 }

@@ -88,11 +88,7 @@ pub fn pick_body(ray: &Ray, bodies: &[PlacedShape]) -> Option<(usize, f32)> {
 
 /// Nearest ghost joint (drawn as spheres of `radius`) hit by `ray`.
 pub fn pick_joint(ray: &Ray, joints: &[Vec3], radius: f32) -> Option<(usize, f32)> {
-    joints
-        .iter()
-        .enumerate()
-        .filter_map(|(i, &c)| ray_sphere(ray, c, radius).map(|t| (i, t)))
-        .min_by(|x, y| x.1.total_cmp(&y.1))
+    joints.iter().enumerate().filter_map(|(i, &c)| ray_sphere(ray, c, radius).map(|t| (i, t))).min_by(|x, y| x.1.total_cmp(&y.1))
 }
 
 /// Nearest of bodies and ghost joints.
@@ -112,10 +108,7 @@ mod tests {
     use super::*;
 
     fn ray(origin: Vec3, dir: Vec3) -> Ray {
-        Ray {
-            origin,
-            dir: dir.normalize(),
-        }
+        Ray { origin, dir: dir.normalize() }
     }
 
     #[test]
@@ -151,22 +144,12 @@ mod tests {
     #[test]
     fn nearest_body_wins() {
         let bodies = [
-            PlacedShape::Sphere {
-                center: Vec3::new(0.0, 0.0, -5.0),
-                radius: 1.0,
-            },
-            PlacedShape::Capsule {
-                a: Vec3::new(-1.0, 0.0, -2.0),
-                b: Vec3::new(1.0, 0.0, -2.0),
-                radius: 0.2,
-            },
+            PlacedShape::Sphere { center: Vec3::new(0.0, 0.0, -5.0), radius: 1.0 },
+            PlacedShape::Capsule { a: Vec3::new(-1.0, 0.0, -2.0), b: Vec3::new(1.0, 0.0, -2.0), radius: 0.2 },
         ];
         let r = ray(Vec3::ZERO, Vec3::NEG_Z);
         assert_eq!(pick_body(&r, &bodies).map(|h| h.0), Some(1));
-        assert_eq!(
-            pick(&r, &bodies, &[Vec3::new(0.0, 0.0, -1.0)], 0.1),
-            Some(Hit::GhostJoint(0))
-        );
+        assert_eq!(pick(&r, &bodies, &[Vec3::new(0.0, 0.0, -1.0)], 0.1), Some(Hit::GhostJoint(0)));
         let away = ray(Vec3::ZERO, Vec3::Y);
         assert_eq!(pick(&away, &bodies, &[], 0.1), None);
     }

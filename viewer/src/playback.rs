@@ -106,19 +106,13 @@ impl Playback {
 
     /// Name of `joint`, or a placeholder if the index is out of range.
     pub fn joint_name(&self, joint: usize) -> &str {
-        self.joint_names
-            .get(joint)
-            .map(String::as_str)
-            .unwrap_or("<unknown joint>")
+        self.joint_names.get(joint).map(String::as_str).unwrap_or("<unknown joint>")
     }
 
     /// Checks that all per-frame tables agree with each other and that every index is in range.
     pub fn validate(&self) -> Result<(), String> {
         if !(self.frame_time.is_finite() && self.frame_time > 0.0) {
-            return Err(format!(
-                "frame time must be a positive number of seconds, got {}",
-                self.frame_time
-            ));
+            return Err(format!("frame time must be a positive number of seconds, got {}", self.frame_time));
         }
         let frames = self.num_frames();
         if frames == 0 {
@@ -144,10 +138,7 @@ impl Playback {
         if let Some(d) = self.diverged_at
             && d >= frames
         {
-            return Err(format!(
-                "diverged_at = {d} is past the last frame index {}",
-                frames - 1
-            ));
+            return Err(format!("diverged_at = {d} is past the last frame index {}", frames - 1));
         }
         Ok(())
     }
@@ -161,10 +152,7 @@ fn check_rows<T>(name: &str, rows: &[Vec<T>], frames: usize, width: Option<usize
     if let Some(width) = width
         && let Some((i, row)) = rows.iter().enumerate().find(|(_, r)| r.len() != width)
     {
-        return Err(format!(
-            "{name} frame {i} has {} entries, expected {width}",
-            row.len()
-        ));
+        return Err(format!("{name} frame {i} has {} entries, expected {width}", row.len()));
     }
     Ok(())
 }
@@ -180,14 +168,7 @@ mod tests {
             joint_names: vec!["root".into(), "tip".into()],
             bones: vec![(0, 1)],
             ghost: vec![vec![Vec3::ZERO, Vec3::Y]; 3],
-            bodies: vec![
-                vec![PlacedShape::Capsule {
-                    a: Vec3::ZERO,
-                    b: Vec3::Y,
-                    radius: 0.1
-                }];
-                3
-            ],
+            bodies: vec![vec![PlacedShape::Capsule { a: Vec3::ZERO, b: Vec3::Y, radius: 0.1 }]; 3],
             body_joint: vec![1],
             sq_error: vec![vec![1.0, 3.0]; 3],
             diverged_at: None,

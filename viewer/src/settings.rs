@@ -26,12 +26,7 @@ pub fn allowed_orders() -> impl Iterator<Item = usize> {
 
 /// The whole-capture velocity scale of `joint` (entries limited to frame ranges are not included).
 pub fn kv_scale(config: &SimConfig, joint: &str) -> f64 {
-    config
-        .scale
-        .iter()
-        .filter(|s| s.joint == joint && s.frames.is_none())
-        .map(|s| s.kv)
-        .product()
+    config.scale.iter().filter(|s| s.joint == joint && s.frames.is_none()).map(|s| s.kv).product()
 }
 
 /// Whether `joint` has velocity scales limited to frame ranges (the panel shows but does not edit them).

@@ -65,16 +65,7 @@ impl Worker {
     /// A worker calling `backend`; `notify` is called after each event is sent.
     pub fn new(backend: Arc<dyn Backend>, notify: Notify) -> Worker {
         let (tx, rx) = channel();
-        Worker {
-            backend,
-            notify,
-            tx,
-            rx,
-            simulating: false,
-            pending: None,
-            progress: 0.0,
-            tasks_running: 0,
-        }
+        Worker { backend, notify, tx, rx, simulating: false, pending: None, progress: 0.0, tasks_running: 0 }
     }
 
     /// Asks for a simulation with `settings`; replaces any request still waiting.
@@ -152,11 +143,9 @@ impl Worker {
                 notify();
             };
             let result = match settings.validate() {
-                Ok(()) => backend.simulate(&settings, &progress).and_then(|p| {
-                    p.validate()
-                        .map(|()| p)
-                        .map_err(|e| format!("the simulator returned bad data: {e}"))
-                }),
+                Ok(()) => backend
+                    .simulate(&settings, &progress)
+                    .and_then(|p| p.validate().map(|()| p).map_err(|e| format!("the simulator returned bad data: {e}"))),
                 Err(e) => Err(format!("invalid settings: {e}")),
             };
             let _ = tx.send(Event::Simulated { settings, result: result.map(Box::new) });
@@ -183,11 +172,9 @@ fn run_task(backend: &dyn Backend, task: Task) -> Event {
                 .map(|()| format!("Wrote metrics to {}", path.display()))
                 .map_err(|e| format!("metrics export to {} failed: {e}", path.display())),
         ),
-        Task::LoadScenario(path) => Event::ScenarioLoaded(
-            backend
-                .load_scenario(&path)
-                .map_err(|e| format!("could not load scenario {}: {e}", path.display())),
-        ),
+        Task::LoadScenario(path) => {
+            Event::ScenarioLoaded(backend.load_scenario(&path).map_err(|e| format!("could not load scenario {}: {e}", path.display())))
+        }
         Task::SaveScenario(s, path) => done(
             backend
                 .save_scenario(&s, &path)
@@ -222,13 +209,7 @@ mod tests {
             if kf > 100.0 {
                 return Err("exploded".into());
             }
-            Ok(Playback {
-                frame_time: 0.1,
-                ghost: vec![vec![]],
-                bodies: vec![vec![]],
-                sq_error: vec![vec![]],
-                ..Default::default()
-            })
+            Ok(Playback { frame_time: 0.1, ghost: vec![vec![]], bodies: vec![vec![]], sq_error: vec![vec![]], ..Default::default() })
         }
         fn export_bvh(&self, _: &SimConfig, _: &Path) -> Result<(), String> {
             Err("no BVH here".into())
@@ -260,17 +241,12 @@ mod tests {
     }
 
     fn with_kf(kf: f64) -> SimConfig {
-        SimConfig {
-            kf: Some(kf),
-            ..SimConfig::default()
-        }
+        SimConfig { kf: Some(kf), ..SimConfig::default() }
     }
 
     #[test]
     fn requests_during_a_run_collapse_to_the_newest() {
-        let backend = Arc::new(Recorder {
-            runs: Mutex::new(Vec::new()),
-        });
+        let backend = Arc::new(Recorder { runs: Mutex::new(Vec::new()) });
         let mut worker = Worker::new(backend.clone(), Arc::new(|| {}));
         worker.simulate(with_kf(1.0));
         worker.simulate(with_kf(2.0));
@@ -292,41 +268,20 @@ mod tests {
 
     #[test]
     fn errors_and_invalid_settings_come_back_as_events() {
-        let backend = Arc::new(Recorder {
-            runs: Mutex::new(Vec::new()),
-        });
+        let backend = Arc::new(Recorder { runs: Mutex::new(Vec::new()) });
         let mut worker = Worker::new(backend.clone(), Arc::new(|| {}));
         worker.simulate(with_kf(1000.0));
         let events = wait_for(&mut worker, |e| matches!(e, Event::Simulated { .. }));
-        assert!(
-            events
-                .iter()
-                .any(|e| matches!(e, Event::Progress(p) if *p == 0.5))
-        );
-        assert!(
-            events
-                .iter()
-                .any(|e| matches!(e, Event::Simulated { result: Err(m), .. } if m == "exploded"))
-        );
+        assert!(events.iter().any(|e| matches!(e, Event::Progress(p) if *p == 0.5)));
+        assert!(events.iter().any(|e| matches!(e, Event::Simulated { result: Err(m), .. } if m == "exploded")));
 
-        worker.simulate(SimConfig {
-            order: Some(4),
-            ..SimConfig::default()
-        });
+        worker.simulate(SimConfig { order: Some(4), ..SimConfig::default() });
         let events = wait_for(&mut worker, |e| matches!(e, Event::Simulated { .. }));
-        assert!(
-            events
-                .iter()
-                .any(|e| matches!(e, Event::Simulated { result: Err(m), .. } if m.contains("order")))
-        );
+        assert!(events.iter().any(|e| matches!(e, Event::Simulated { result: Err(m), .. } if m.contains("order"))));
 
         worker.run_task(Task::ExportBvh(SimConfig::default(), "x.bvh".into()));
         let events = wait_for(&mut worker, |e| matches!(e, Event::TaskDone(_)));
-        assert!(
-            events
-                .iter()
-                .any(|e| matches!(e, Event::TaskDone(Err(m)) if m.contains("no BVH here")))
-        );
+        assert!(events.iter().any(|e| matches!(e, Event::TaskDone(Err(m)) if m.contains("no BVH here"))));
         assert_eq!(worker.tasks_running(), 0);
     }
 
@@ -356,23 +311,14 @@ mod tests {
         let mut worker = Worker::new(Arc::new(Bad), Arc::new(|| {}));
         worker.simulate(SimConfig::default());
         let events = wait_for(&mut worker, |e| matches!(e, Event::Simulated { .. }));
-        assert!(
-            events
-                .iter()
-                .any(|e| matches!(e, Event::Simulated { result: Err(m), .. } if m.contains("bad data")))
-        );
+        assert!(events.iter().any(|e| matches!(e, Event::Simulated { result: Err(m), .. } if m.contains("bad data"))));
     }
 
     #[test]
     fn metrics_are_written_to_the_file() {
         let dir = tempfile::tempdir().expect("temp dir");
         let path = dir.path().join("m.json");
-        let mut worker = Worker::new(
-            Arc::new(Recorder {
-                runs: Mutex::new(Vec::new()),
-            }),
-            Arc::new(|| {}),
-        );
+        let mut worker = Worker::new(Arc::new(Recorder { runs: Mutex::new(Vec::new()) }), Arc::new(|| {}));
         worker.run_task(Task::ExportMetrics(SimConfig::default(), path.clone()));
         let events = wait_for(&mut worker, |e| matches!(e, Event::TaskDone(_)));
         assert!(events.iter().any(|e| matches!(e, Event::TaskDone(Ok(_)))));

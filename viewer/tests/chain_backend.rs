@@ -15,20 +15,10 @@ fn chain_playback_is_valid_and_settings_matter() {
     let mut stiff = s.clone();
     stiff.kf = s.kf.map(|kf| kf * 4.0);
     let q = backend.simulate(&stiff, &|_| {}).expect("simulate");
-    let err = |p: &mocapsim_viewer::Playback| {
-        (0..p.num_frames())
-            .filter_map(|i| p.mean_sq_error(i))
-            .sum::<f32>()
-    };
+    let err = |p: &mocapsim_viewer::Playback| (0..p.num_frames()).filter_map(|i| p.mean_sq_error(i)).sum::<f32>();
     assert!(err(&q) < err(&p), "higher kf should track better");
     stiff.kf = Some(DIVERGE_KF * 2.0);
-    assert!(
-        backend
-            .simulate(&stiff, &|_| {})
-            .expect("simulate")
-            .diverged_at
-            .is_some()
-    );
+    assert!(backend.simulate(&stiff, &|_| {}).expect("simulate").diverged_at.is_some());
 }
 
 #[test]

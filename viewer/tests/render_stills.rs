@@ -82,26 +82,13 @@ fn distinct_colours(img: &RgbaImage) -> usize {
 
 /// Three bodies and a four-joint ghost standing beside them.
 fn synthetic(offset: f32) -> SceneFrame {
-    let ghost: Vec<Vec3> = (0..4)
-        .map(|i| Vec3::new(0.6, 0.3 + 0.4 * i as f32, 0.0))
-        .collect();
+    let ghost: Vec<Vec3> = (0..4).map(|i| Vec3::new(0.6, 0.3 + 0.4 * i as f32, 0.0)).collect();
     SceneFrame {
         camera: OrbitCamera::default(),
         bodies: vec![
-            PlacedShape::Capsule {
-                a: Vec3::new(offset, 0.2, 0.0),
-                b: Vec3::new(offset, 1.0, 0.0),
-                radius: 0.12,
-            },
-            PlacedShape::Capsule {
-                a: Vec3::new(offset, 1.0, 0.0),
-                b: Vec3::new(offset + 0.3, 1.5, 0.0),
-                radius: 0.1,
-            },
-            PlacedShape::Sphere {
-                center: Vec3::new(offset + 0.3, 1.7, 0.0),
-                radius: 0.15,
-            },
+            PlacedShape::Capsule { a: Vec3::new(offset, 0.2, 0.0), b: Vec3::new(offset, 1.0, 0.0), radius: 0.12 },
+            PlacedShape::Capsule { a: Vec3::new(offset, 1.0, 0.0), b: Vec3::new(offset + 0.3, 1.5, 0.0), radius: 0.1 },
+            PlacedShape::Sphere { center: Vec3::new(offset + 0.3, 1.7, 0.0), radius: 0.15 },
         ],
         body_joint: vec![1, 2, 3],
         ghost_joints: ghost,
@@ -119,21 +106,9 @@ fn scene_shows_bodies_and_ghost() {
         return;
     };
     assert_eq!(img.dimensions(), SIZE);
-    assert!(
-        distinct_colours(&img) > 50,
-        "image looks blank: {} colours",
-        distinct_colours(&img)
-    );
-    assert!(
-        count(&img, is_body) > 200,
-        "too few body pixels: {}",
-        count(&img, is_body)
-    );
-    assert!(
-        count(&img, is_ghost) > 100,
-        "too few ghost pixels: {}",
-        count(&img, is_ghost)
-    );
+    assert!(distinct_colours(&img) > 50, "image looks blank: {} colours", distinct_colours(&img));
+    assert!(count(&img, is_body) > 200, "too few body pixels: {}", count(&img, is_body));
+    assert!(count(&img, is_ghost) > 100, "too few ghost pixels: {}", count(&img, is_ghost));
     assert_eq!(count(&img, is_highlight), 0);
 }
 
@@ -157,14 +132,8 @@ fn different_scenes_give_different_images() {
     };
     assert_eq!(img.dimensions(), (SIZE.0 * 2, SIZE.1), "two panels side by side");
     let (w, h) = SIZE;
-    let differing = (0..h)
-        .flat_map(|y| (0..w).map(move |x| (x, y)))
-        .filter(|&(x, y)| img.get_pixel(x, y) != img.get_pixel(x + w, y))
-        .count();
-    assert!(
-        differing > 500,
-        "panels nearly identical: {differing} pixels differ"
-    );
+    let differing = (0..h).flat_map(|y| (0..w).map(move |x| (x, y))).filter(|&(x, y)| img.get_pixel(x, y) != img.get_pixel(x + w, y)).count();
+    assert!(differing > 500, "panels nearly identical: {differing} pixels differ");
 }
 
 #[test]
@@ -172,32 +141,16 @@ fn highlighted_joint_bodies_change_colour() {
     let mut frame = synthetic(0.0);
     frame.highlight_joint = Some(3);
     let Some(img) = stills(&[frame], SIZE) else { return };
-    assert!(
-        count(&img, is_highlight) > 100,
-        "no highlight pixels: {}",
-        count(&img, is_highlight)
-    );
+    assert!(count(&img, is_highlight) > 100, "no highlight pixels: {}", count(&img, is_highlight));
     assert!(count(&img, is_body) > 100, "other bodies keep their colour");
 }
 
 #[test]
 fn nearer_body_hides_farther_one_whatever_the_order() {
     // A highlighted sphere behind a plain one, straight along the view axis.
-    let camera = OrbitCamera {
-        target: Vec3::ZERO,
-        yaw: 0.0,
-        pitch: 0.0,
-        distance: 4.0,
-        fov_y: 0.8,
-    };
-    let near = PlacedShape::Sphere {
-        center: Vec3::new(0.0, 0.0, 1.0),
-        radius: 0.3,
-    };
-    let far = PlacedShape::Sphere {
-        center: Vec3::new(0.0, 0.0, -1.0),
-        radius: 1.0,
-    };
+    let camera = OrbitCamera { target: Vec3::ZERO, yaw: 0.0, pitch: 0.0, distance: 4.0, fov_y: 0.8 };
+    let near = PlacedShape::Sphere { center: Vec3::new(0.0, 0.0, 1.0), radius: 0.3 };
+    let far = PlacedShape::Sphere { center: Vec3::new(0.0, 0.0, -1.0), radius: 1.0 };
     let make = |bodies: Vec<PlacedShape>, body_joint: Vec<usize>| SceneFrame {
         camera,
         bodies,
@@ -208,43 +161,28 @@ fn nearer_body_hides_farther_one_whatever_the_order() {
         highlight_joint: Some(7),
         arrows: vec![],
     };
-    let frames = [
-        make(vec![near, far], vec![0, 7]),
-        make(vec![far, near], vec![7, 0]),
-    ];
+    let frames = [make(vec![near, far], vec![0, 7]), make(vec![far, near], vec![7, 0])];
     let Some(img) = stills(&frames, SIZE) else { return };
     let (w, h) = SIZE;
     for panel in 0..2 {
         let centre = img.get_pixel(panel * w + w / 2, h / 2);
-        assert!(
-            is_body(centre),
-            "panel {panel}: centre {centre:?} should be the near body"
-        );
+        assert!(is_body(centre), "panel {panel}: centre {centre:?} should be the near body");
         // Around the near sphere, the far highlighted one still shows.
         let side = img.get_pixel(panel * w + w / 2 + w / 7, h / 2);
-        assert!(
-            is_highlight(side),
-            "panel {panel}: side {side:?} should be the far body"
-        );
+        assert!(is_highlight(side), "panel {panel}: side {side:?} should be the far body");
     }
 }
 
 #[test]
 fn ground_grid_is_drawn_only_with_a_floor() {
     let with = synthetic(0.0);
-    let without = SceneFrame {
-        floor_height: None,
-        ..with.clone()
-    };
+    let without = SceneFrame { floor_height: None, ..with.clone() };
     let Some(img) = stills(&[with, without], SIZE) else {
         return;
     };
     let (w, h) = SIZE;
     // Bottom rows are floor (camera looks slightly down at a scene standing on it).
-    let differing = (h - 40..h)
-        .flat_map(|y| (0..w).map(move |x| (x, y)))
-        .filter(|&(x, y)| img.get_pixel(x, y) != img.get_pixel(x + w, y))
-        .count();
+    let differing = (h - 40..h).flat_map(|y| (0..w).map(move |x| (x, y))).filter(|&(x, y)| img.get_pixel(x, y) != img.get_pixel(x + w, y)).count();
     assert!(differing > 1000, "grid not visible: {differing} pixels differ");
 }
 
@@ -252,10 +190,7 @@ fn ground_grid_is_drawn_only_with_a_floor() {
 fn chain_playback_renders_and_saves_a_png() {
     let playback = ChainBackend::default().run(&default_settings(), &|_| {});
     let aspect = SIZE.0 as f32 / SIZE.1 as f32;
-    let frames: Vec<SceneFrame> = [0, 40]
-        .iter()
-        .map(|&i| SceneFrame::from_playback(&playback, i, OrbitCamera::default()).framed(aspect))
-        .collect();
+    let frames: Vec<SceneFrame> = [0, 40].iter().map(|&i| SceneFrame::from_playback(&playback, i, OrbitCamera::default()).framed(aspect)).collect();
     let Some(img) = stills(&frames, SIZE) else { return };
     assert!(count(&img, is_body) > 100);
     assert!(count(&img, is_ghost) > 50);
@@ -271,19 +206,10 @@ fn chain_playback_renders_and_saves_a_png() {
 
 #[test]
 fn ghost_inside_a_body_still_shows_through() {
-    let camera = OrbitCamera {
-        target: Vec3::ZERO,
-        yaw: 0.0,
-        pitch: 0.0,
-        distance: 2.0,
-        fov_y: 0.8,
-    };
+    let camera = OrbitCamera { target: Vec3::ZERO, yaw: 0.0, pitch: 0.0, distance: 2.0, fov_y: 0.8 };
     let with_ghost = SceneFrame {
         camera,
-        bodies: vec![PlacedShape::Sphere {
-            center: Vec3::ZERO,
-            radius: 0.5,
-        }],
+        bodies: vec![PlacedShape::Sphere { center: Vec3::ZERO, radius: 0.5 }],
         body_joint: vec![0],
         ghost_joints: vec![Vec3::new(0.0, -0.4, 0.0), Vec3::new(0.0, 0.4, 0.0)],
         bones: vec![(0, 1)],
@@ -291,11 +217,7 @@ fn ghost_inside_a_body_still_shows_through() {
         highlight_joint: None,
         arrows: vec![],
     };
-    let without = SceneFrame {
-        ghost_joints: vec![],
-        bones: vec![],
-        ..with_ghost.clone()
-    };
+    let without = SceneFrame { ghost_joints: vec![], bones: vec![], ..with_ghost.clone() };
     let Some(img) = stills(&[with_ghost, without], SIZE) else {
         return;
     };
@@ -303,10 +225,7 @@ fn ghost_inside_a_body_still_shows_through() {
     let blueness = |p: &image::Rgba<u8>| i32::from(p.0[2]) - i32::from(p.0[0]);
     let inside = img.get_pixel(w / 2, h / 2);
     let plain = img.get_pixel(w + w / 2, h / 2);
-    assert!(
-        blueness(inside) > blueness(plain) + 30,
-        "hidden ghost not visible: {inside:?} vs {plain:?}"
-    );
+    assert!(blueness(inside) > blueness(plain) + 30, "hidden ghost not visible: {inside:?} vs {plain:?}");
 }
 
 #[test]
@@ -318,8 +237,5 @@ fn impossible_sizes_are_errors_not_panics() {
         Err(RenderError::InvalidRequest(msg)) => assert!(msg.contains("limit"), "{msg}"),
         other => panic!("expected InvalidRequest, got {other:?}"),
     }
-    assert!(matches!(
-        render_stills(&[synthetic(0.0)], (0, 10)),
-        Err(RenderError::InvalidRequest(_))
-    ));
+    assert!(matches!(render_stills(&[synthetic(0.0)], (0, 10)), Err(RenderError::InvalidRequest(_))));
 }

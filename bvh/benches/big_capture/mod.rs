@@ -23,9 +23,7 @@ pub fn source_capture() -> (Vec<u8>, &'static str) {
 /// Byte offset just past the line that holds `Frame Time:` (where the motion lines begin), and
 /// the span of the number after `Frames:`.
 fn header_layout(bytes: &[u8]) -> (usize, std::ops::Range<usize>) {
-    let find = |needle: &[u8], from: usize| {
-        bytes[from..].windows(needle.len()).position(|w| w == needle).map(|p| p + from).expect("a BVH header")
-    };
+    let find = |needle: &[u8], from: usize| bytes[from..].windows(needle.len()).position(|w| w == needle).map(|p| p + from).expect("a BVH header");
     let frames_key = find(b"Frames:", 0) + b"Frames:".len();
     let start = frames_key + bytes[frames_key..].iter().take_while(|b| b.is_ascii_whitespace()).count();
     let end = start + bytes[start..].iter().take_while(|b| b.is_ascii_digit()).count();

@@ -1,8 +1,8 @@
 //! The animation: every joint's local transform at every exported frame, in glTF axes.
 
+use crate::GltfError;
 use crate::axes::AxisConversion;
 use crate::buffer::Builder;
-use crate::GltfError;
 use gltf_json::animation::{Channel, Interpolation, Property, Sampler, Target};
 use gltf_json::validation::Checked;
 use gltf_json::{Animation, Index};
@@ -26,10 +26,7 @@ pub(crate) fn sample(kin: &Kinematics<'_>, conv: &AxisConversion, frames: Range<
     let bvh = kin.bvh();
     let skeleton = &bvh.skeleton;
     let frame_time = bvh.motion.frame_time();
-    let mut tracks = Tracks {
-        times: (0..frames.len()).map(|k| (k as f64 * frame_time) as f32).collect(),
-        ..Tracks::default()
-    };
+    let mut tracks = Tracks { times: (0..frames.len()).map(|k| (k as f64 * frame_time) as f32).collect(), ..Tracks::default() };
     for (i, joint) in skeleton.joints().iter().enumerate() {
         let moves = joint.parent.is_none() || kin.position_rule(i).is_some();
         tracks.translations.push(moves.then(Vec::new));
@@ -62,13 +59,8 @@ pub(crate) fn sample(kin: &Kinematics<'_>, conv: &AxisConversion, frames: Range<
 pub(crate) fn write(builder: &mut Builder, tracks: &Tracks) -> Animation {
     let times: Vec<[f32; 1]> = tracks.times.iter().map(|&t| [t]).collect();
     let input = builder.floats(&times, None, true);
-    let mut animation = Animation {
-        extensions: None,
-        extras: Default::default(),
-        channels: Vec::new(),
-        name: Some("motion".into()),
-        samplers: Vec::new(),
-    };
+    let mut animation =
+        Animation { extensions: None, extras: Default::default(), channels: Vec::new(), name: Some("motion".into()), samplers: Vec::new() };
     let mut add = |node: usize, output, path| {
         let sampler = Index::push(
             &mut animation.samplers,

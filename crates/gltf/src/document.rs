@@ -96,9 +96,8 @@ pub(crate) fn build(kin: &Kinematics<'_>, opts: &GltfOptions) -> Result<GltfDocu
             });
         }
         let name = skeleton.display_name(i);
-        let mesh = (!primitives.is_empty()).then(|| {
-            b.root.push(Mesh { extensions: None, extras: Default::default(), name: Some(name.clone()), primitives, weights: None })
-        });
+        let mesh = (!primitives.is_empty())
+            .then(|| b.root.push(Mesh { extensions: None, extras: Default::default(), name: Some(name.clone()), primitives, weights: None }));
         let offset = conv.point(skeleton.joint(i).offset).as_vec3().to_array();
         b.root.push(Node {
             name: Some(name),

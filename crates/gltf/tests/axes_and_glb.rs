@@ -8,7 +8,7 @@ mod common;
 use base64::Engine as _;
 use glam::{DQuat, DVec3};
 use mocapsim_bvh::{Bvh, Kinematics, PositionChannels, UpAxis};
-use mocapsim_gltf::{gltf_from_bvh, AxisConversion, GltfError, GltfOptions, CHUNK_BIN, CHUNK_JSON, GLB_MAGIC};
+use mocapsim_gltf::{AxisConversion, CHUNK_BIN, CHUNK_JSON, GLB_MAGIC, GltfError, GltfOptions, gltf_from_bvh};
 
 fn close(a: DVec3, b: DVec3) -> bool {
     (a - b).length() < 1e-12

@@ -8,10 +8,10 @@
 mod common;
 
 use glam::{DQuat, DVec3, Quat, Vec3};
-use gltf::animation::util::ReadOutputs;
 use gltf::animation::Interpolation;
+use gltf::animation::util::ReadOutputs;
 use mocapsim_bvh::{Capture, UpAxis};
-use mocapsim_gltf::{gltf_from_bvh, AxisConversion, GltfOptions};
+use mocapsim_gltf::{AxisConversion, GltfOptions, gltf_from_bvh};
 
 /// A node's transform as a reader sees it: rest values, overridden by sampled tracks.
 #[derive(Default)]

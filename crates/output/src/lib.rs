@@ -96,13 +96,10 @@ where
     tmp.as_file().sync_all().map_err(io_err)?;
     match overwrite {
         Overwrite::Allow => tmp.persist(path).map(drop).map_err(|e| io_err(e.error)),
-        Overwrite::Refuse => tmp.persist_noclobber(path).map(drop).map_err(|e| {
-            if e.error.kind() == io::ErrorKind::AlreadyExists {
-                OutputError::Exists(path.to_path_buf())
-            } else {
-                io_err(e.error)
-            }
-        }),
+        Overwrite::Refuse => tmp
+            .persist_noclobber(path)
+            .map(drop)
+            .map_err(|e| if e.error.kind() == io::ErrorKind::AlreadyExists { OutputError::Exists(path.to_path_buf()) } else { io_err(e.error) }),
     }
 }
 

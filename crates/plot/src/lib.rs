@@ -224,7 +224,7 @@ mod tests {
         let within_one = LinePlot { series: vec![Series::new("e", vec![(0.0, 0.92), (9.0, 0.17)])], log_y: true, ..LinePlot::default() };
         assert!(!within_one.log_axis());
         let (_, _, y0, y1) = within_one.bounds(false).unwrap();
-        assert!(y0 < 0.17 && y0 >= 0.0 && y1 > 0.92 && y1 < 1.0, "{y0}..{y1}");
+        assert!((0.0..0.17).contains(&y0) && y1 > 0.92 && y1 < 1.0, "{y0}..{y1}");
     }
 
     #[test]

@@ -22,9 +22,9 @@ pub mod newton_euler;
 
 use crate::body_plan::{BodyPlan, BodyShape};
 use crate::setup::RunSetup;
-use contact_split::{split_wrench, ContactPoint, SplitProblem};
+use contact_split::{ContactPoint, SplitProblem, split_wrench};
 use glam::DVec3;
-use newton_euler::{joint_wrenches, BodyNeed, LinkGeometry};
+use newton_euler::{BodyNeed, LinkGeometry, joint_wrenches};
 
 /// A body end within this distance (metres, scaled with the figure) of the ground counts as
 /// touching it, or about to: a figure that the residual holds where a hovering capture puts it
@@ -118,7 +118,14 @@ impl TorqueLaw {
     /// A point counts only where the capture's pose stands there too (see
     /// [`TARGET_CONTACT_HEIGHT`]): `targets[i]` and `next_targets[i]` are body `i`'s target
     /// poses at this frame and the next, `dt` the frame time.
-    pub fn contact_points(&self, plan: &BodyPlan, poses: &[BodyTransform], targets: &[BodyTransform], next_targets: &[BodyTransform], dt: f64) -> Vec<ContactPoint> {
+    pub fn contact_points(
+        &self,
+        plan: &BodyPlan,
+        poses: &[BodyTransform],
+        targets: &[BodyTransform],
+        next_targets: &[BodyTransform],
+        dt: f64,
+    ) -> Vec<ContactPoint> {
         let Some(g) = self.ground else { return Vec::new() };
         let at = |pose: &BodyTransform, end: DVec3| pose.0 + pose.1 * end;
         let mut out = Vec::new();

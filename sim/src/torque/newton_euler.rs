@@ -79,11 +79,11 @@ pub fn joint_wrenches(needs: &[BodyNeed], links: &[LinkGeometry], contacts: &[(u
         let link = links[k];
         let f = force[c];
         let mut t = if link.actuated { torque[c] - (link.point - needs[c].com).cross(f) } else { DVec3::ZERO };
-        if let Some(limit) = link.limit {
-            if t.length() > limit {
-                t = t.normalize_or_zero() * limit;
-                limited[k] = true;
-            }
+        if let Some(limit) = link.limit
+            && t.length() > limit
+        {
+            t = t.normalize_or_zero() * limit;
+            limited[k] = true;
         }
         link_torques[k] = t;
         let p = link.parent;

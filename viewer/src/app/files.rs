@@ -36,12 +36,7 @@ pub struct FilePaths {
 
 impl Default for FilePaths {
     fn default() -> FilePaths {
-        FilePaths {
-            bvh: "simulated.bvh".into(),
-            metrics: "metrics.json".into(),
-            png: "view.png".into(),
-            scenario: "scenario.toml".into(),
-        }
+        FilePaths { bvh: "simulated.bvh".into(), metrics: "metrics.json".into(), png: "view.png".into(), scenario: "scenario.toml".into() }
     }
 }
 
@@ -60,20 +55,9 @@ impl FilePaths {
             });
         };
         row(ui, &mut self.bvh, &[("Export BVH", FileAction::ExportBvh)]);
-        row(
-            ui,
-            &mut self.metrics,
-            &[("Export metrics", FileAction::ExportMetrics)],
-        );
+        row(ui, &mut self.metrics, &[("Export metrics", FileAction::ExportMetrics)]);
         row(ui, &mut self.png, &[("Save PNG", FileAction::SavePng)]);
-        row(
-            ui,
-            &mut self.scenario,
-            &[
-                ("Load scenario", FileAction::LoadScenario),
-                ("Save", FileAction::SaveScenario),
-            ],
-        );
+        row(ui, &mut self.scenario, &[("Load scenario", FileAction::LoadScenario), ("Save", FileAction::SaveScenario)]);
         match action {
             None => Ok(None),
             Some((path, _)) if path.is_empty() => Err("enter a file path first".into()),

@@ -41,11 +41,7 @@ impl Messages {
 
     fn push(&mut self, level: Level, text: String) {
         self.items.retain(|m| m.text != text);
-        self.items.push(Message {
-            level,
-            text,
-            shown_at: None,
-        });
+        self.items.push(Message { level, text, shown_at: None });
         // Keep the list short.
         if self.items.len() > 6 {
             self.items.remove(0);
@@ -60,8 +56,7 @@ impl Messages {
     /// Draws the banners; each has a dismiss button.
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         let now = ui.input(|i| i.time);
-        self.items
-            .retain(|m| m.level == Level::Error || m.shown_at.is_none_or(|t| now - t < INFO_SECONDS));
+        self.items.retain(|m| m.level == Level::Error || m.shown_at.is_none_or(|t| now - t < INFO_SECONDS));
         let mut dismiss = None;
         for (i, m) in self.items.iter_mut().enumerate() {
             m.shown_at.get_or_insert(now);
@@ -69,18 +64,14 @@ impl Messages {
                 Level::Error => (egui::Color32::from_rgb(150, 25, 25), egui::Color32::WHITE),
                 Level::Info => (egui::Color32::from_rgb(35, 60, 90), egui::Color32::from_gray(230)),
             };
-            egui::Frame::new()
-                .fill(fill)
-                .inner_margin(6.0)
-                .corner_radius(3.0)
-                .show(ui, |ui| {
-                    ui.horizontal(|ui| {
-                        if ui.small_button("×").on_hover_text("Dismiss").clicked() {
-                            dismiss = Some(i);
-                        }
-                        ui.colored_label(text, &m.text);
-                    });
+            egui::Frame::new().fill(fill).inner_margin(6.0).corner_radius(3.0).show(ui, |ui| {
+                ui.horizontal(|ui| {
+                    if ui.small_button("×").on_hover_text("Dismiss").clicked() {
+                        dismiss = Some(i);
+                    }
+                    ui.colored_label(text, &m.text);
                 });
+            });
         }
         if let Some(i) = dismiss {
             self.items.remove(i);

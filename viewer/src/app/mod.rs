@@ -35,22 +35,11 @@ pub struct ViewerOptions {
 
 /// Opens the viewer window titled `title` and runs until it is closed.
 pub fn run_viewer(backend: Box<dyn Backend>, initial: SimConfig, title: String) -> Result<(), String> {
-    run_viewer_with(
-        backend,
-        initial,
-        ViewerOptions {
-            title,
-            screenshot: None,
-        },
-    )
+    run_viewer_with(backend, initial, ViewerOptions { title, screenshot: None })
 }
 
 /// Like [`run_viewer`], with extra options (e.g. a screenshot).
-pub fn run_viewer_with(
-    backend: Box<dyn Backend>,
-    initial: SimConfig,
-    options: ViewerOptions,
-) -> Result<(), String> {
+pub fn run_viewer_with(backend: Box<dyn Backend>, initial: SimConfig, options: ViewerOptions) -> Result<(), String> {
     let outcome: Arc<Mutex<Option<Result<(), String>>>> = Arc::new(Mutex::new(None));
     let native = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
@@ -78,10 +67,7 @@ pub fn run_viewer_with(
              `apt-get install mesa-vulkan-drivers` provides a software Vulkan driver (lavapipe)."
         )
     })?;
-    let result = outcome
-        .lock()
-        .map_err(|_| "viewer state was poisoned".to_string())?
-        .take();
+    let result = outcome.lock().map_err(|_| "viewer state was poisoned".to_string())?.take();
     result.unwrap_or(Ok(()))
 }
 
@@ -119,10 +105,7 @@ impl ViewerApp {
         screenshot: Option<ScreenshotRequest>,
         outcome: Arc<Mutex<Option<Result<(), String>>>>,
     ) -> Result<ViewerApp, String> {
-        let render_state = cc
-            .wgpu_render_state
-            .as_ref()
-            .ok_or("the viewer needs eframe's wgpu renderer, which did not start")?;
+        let render_state = cc.wgpu_render_state.as_ref().ok_or("the viewer needs eframe's wgpu renderer, which did not start")?;
         let gpu = ViewGpu::new(&render_state.device, render_state.target_format);
         render_state.renderer.write().callback_resources.insert(gpu);
         let ctx = cc.egui_ctx.clone();
@@ -161,22 +144,12 @@ impl ViewerApp {
         for event in self.worker.poll() {
             match event {
                 Event::Progress(_) => {}
-                Event::Simulated {
-                    settings,
-                    result: Ok(playback),
-                } => {
+                Event::Simulated { settings, result: Ok(playback) } => {
                     self.shown = Some(settings);
                     self.set_playback(*playback);
                 }
-                Event::Simulated {
-                    settings,
-                    result: Err(e),
-                } => {
-                    let current = if settings == self.settings {
-                        ""
-                    } else {
-                        " (for earlier settings)"
-                    };
+                Event::Simulated { settings, result: Err(e) } => {
+                    let current = if settings == self.settings { "" } else { " (for earlier settings)" };
                     self.messages.error(format!("Simulation failed{current}: {e}"));
                 }
                 Event::ScenarioLoaded(Ok(settings)) => {
@@ -191,10 +164,7 @@ impl ViewerApp {
 
     fn set_playback(&mut self, playback: Playback) {
         if let Some(d) = playback.diverged_at {
-            self.messages.error(format!(
-                "The simulation diverged after frame {}; the run stops there.",
-                playback.frame_number(d)
-            ));
+            self.messages.error(format!("The simulation diverged after frame {}; the run stops there.", playback.frame_number(d)));
         }
         let aspect = self.view.size_px.0 as f32 / self.view.size_px.1.max(1) as f32;
         self.view.frame_once(&playback, aspect);
@@ -232,8 +202,7 @@ impl ViewerApp {
             FileAction::SaveScenario(path) => self.worker.run_task(Task::SaveScenario(s, path)),
             FileAction::SavePng(path) => {
                 let Some(playback) = &self.playback else {
-                    self.messages
-                        .error("Nothing to save yet: no simulation has finished.");
+                    self.messages.error("Nothing to save yet: no simulation has finished.");
                     return;
                 };
                 let frame = self.view.scene(playback, self.timeline.index, self.selected);
@@ -254,22 +223,12 @@ impl ViewerApp {
 
     fn side_panel(&mut self, ui: &mut egui::Ui) {
         ui.heading("Simulation");
-        settings_panel::settings_ui(
-            ui,
-            &mut self.settings,
-            &self.info.joint_names,
-            self.info.frame_time,
-            self.selected,
-        );
+        settings_panel::settings_ui(ui, &mut self.settings, &self.info.joint_names, self.info.frame_time, self.selected);
         if let Some(e) = &self.settings_error {
             ui.colored_label(egui::Color32::from_rgb(255, 90, 80), e);
         }
         if self.worker.is_simulating() {
-            ui.add(
-                egui::ProgressBar::new(self.worker.progress())
-                    .animate(true)
-                    .text("simulating…"),
-            );
+            ui.add(egui::ProgressBar::new(self.worker.progress()).animate(true).text("simulating…"));
         }
         ui.separator();
         ui.heading("View");
@@ -279,8 +238,7 @@ impl ViewerApp {
                 && let Some(p) = &self.playback
             {
                 let aspect = self.view.size_px.0 as f32 / self.view.size_px.1.max(1) as f32;
-                let frame =
-                    crate::render::SceneFrame::from_playback(p, self.timeline.index, self.view.camera);
+                let frame = crate::render::SceneFrame::from_playback(p, self.timeline.index, self.view.camera);
                 self.view.camera.frame_scene(frame.points(), aspect);
             }
             if let Some(p) = self.playback.as_ref().filter(|p| p.forces.is_some()) {
@@ -353,28 +311,22 @@ impl eframe::App for ViewerApp {
             }
         }
 
-        egui::Panel::left("side panel")
-            .resizable(true)
-            .default_size(330.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| self.side_panel(ui));
-            });
+        egui::Panel::left("side panel").resizable(true).default_size(330.0).show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| self.side_panel(ui));
+        });
         if let Some(p) = &self.playback {
             egui::Panel::bottom("timeline").show(ui, |ui| self.timeline.ui(ui, p));
             let joint = self.hovered.or(self.selected);
-            egui::Panel::bottom("plot")
-                .resizable(true)
-                .default_size(190.0)
-                .show(ui, |ui| {
-                    let index = self.timeline.index;
-                    match self.force_series.as_ref().filter(|_| self.view.shows_forces(p)) {
-                        Some(forces) => ui.columns(2, |columns| {
-                            plot::error_plot(&mut columns[0], p, &self.mean_series, joint, index);
-                            plot::force_plot(&mut columns[1], p, forces, index);
-                        }),
-                        None => plot::error_plot(ui, p, &self.mean_series, joint, index),
-                    }
-                });
+            egui::Panel::bottom("plot").resizable(true).default_size(190.0).show(ui, |ui| {
+                let index = self.timeline.index;
+                match self.force_series.as_ref().filter(|_| self.view.shows_forces(p)) {
+                    Some(forces) => ui.columns(2, |columns| {
+                        plot::error_plot(&mut columns[0], p, &self.mean_series, joint, index);
+                        plot::force_plot(&mut columns[1], p, forces, index);
+                    }),
+                    None => plot::error_plot(ui, p, &self.mean_series, joint, index),
+                }
+            });
         }
         let central = egui::CentralPanel::no_frame().show(ui, |ui| match &self.playback {
             Some(p) => {
@@ -387,24 +339,17 @@ impl eframe::App for ViewerApp {
             }
             None => {
                 ui.centered_and_justified(|ui| {
-                    ui.label(if self.worker.is_simulating() {
-                        "Simulating…"
-                    } else {
-                        "No simulation yet."
-                    });
+                    ui.label(if self.worker.is_simulating() { "Simulating…" } else { "No simulation yet." });
                 });
             }
         });
         // Banners float over the top of the 3D view, so they never move the controls.
         if !self.messages.is_empty() {
             let top_left = central.response.rect.left_top() + egui::vec2(8.0, 8.0);
-            egui::Area::new(egui::Id::unique("viewer messages"))
-                .fixed_pos(top_left)
-                .order(egui::Order::Foreground)
-                .show(&ctx, |ui| {
-                    ui.set_max_width(central.response.rect.width() - 16.0);
-                    self.messages.ui(ui);
-                });
+            egui::Area::new(egui::Id::unique("viewer messages")).fixed_pos(top_left).order(egui::Order::Foreground).show(&ctx, |ui| {
+                ui.set_max_width(central.response.rect.width() - 16.0);
+                self.messages.ui(ui);
+            });
         }
         self.resimulate_if_changed();
         self.handle_screenshot(&ctx);

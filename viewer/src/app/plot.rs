@@ -9,26 +9,12 @@ use crate::playback::Playback;
 
 /// `[frame number, mean squared error]` for every frame that has errors.
 pub fn mean_error_series(playback: &Playback) -> Vec<[f64; 2]> {
-    (0..playback.sq_error.len())
-        .filter_map(|i| {
-            Some([
-                playback.frame_number(i) as f64,
-                f64::from(playback.mean_sq_error(i)?),
-            ])
-        })
-        .collect()
+    (0..playback.sq_error.len()).filter_map(|i| Some([playback.frame_number(i) as f64, f64::from(playback.mean_sq_error(i)?)])).collect()
 }
 
 /// `[frame number, squared error of joint]` for every frame.
 pub fn joint_error_series(playback: &Playback, joint: usize) -> Vec<[f64; 2]> {
-    (0..playback.sq_error.len())
-        .filter_map(|i| {
-            Some([
-                playback.frame_number(i) as f64,
-                f64::from(playback.joint_sq_error(i, joint)?),
-            ])
-        })
-        .collect()
+    (0..playback.sq_error.len()).filter_map(|i| Some([playback.frame_number(i) as f64, f64::from(playback.joint_sq_error(i, joint)?)])).collect()
 }
 
 /// Both plots follow the same frame range.
@@ -48,25 +34,16 @@ pub struct ForceSeries {
 /// The force series of `playback` (`None` when it has no forces).
 pub fn force_series(playback: &Playback) -> Option<ForceSeries> {
     let forces = playback.forces.as_ref()?;
-    let series = |pct: &dyn Fn(usize) -> Option<f64>| {
-        (0..forces.frames.len()).filter_map(|i| Some([playback.frame_number(i) as f64, pct(i)?])).collect()
-    };
+    let series =
+        |pct: &dyn Fn(usize) -> Option<f64>| (0..forces.frames.len()).filter_map(|i| Some([playback.frame_number(i) as f64, pct(i)?])).collect();
     Some(ForceSeries { residual: series(&|i| forces.residual_pct(i)), ground: series(&|i| forces.ground_pct(i)) })
 }
 
 /// Marks the current frame and, if the run diverged, where.
 fn frame_marks(plot: &mut egui_plot::PlotUi<'_>, playback: &Playback, current: usize) {
-    plot.vline(
-        VLine::new("current frame", playback.frame_number(current) as f64)
-            .color(egui::Color32::from_gray(220))
-            .width(1.0),
-    );
+    plot.vline(VLine::new("current frame", playback.frame_number(current) as f64).color(egui::Color32::from_gray(220)).width(1.0));
     if let Some(d) = playback.diverged_at {
-        plot.vline(
-            VLine::new("diverged", playback.frame_number(d) as f64)
-                .color(egui::Color32::from_rgb(255, 70, 60))
-                .width(2.0),
-        );
+        plot.vline(VLine::new("diverged", playback.frame_number(d) as f64).color(egui::Color32::from_rgb(255, 70, 60)).width(2.0));
     }
 }
 
@@ -82,28 +59,14 @@ pub fn force_plot(ui: &mut egui::Ui, playback: &Playback, series: &ForceSeries, 
         .include_y(100.0)
         .show(ui, |plot| {
             plot.hline(HLine::new("body weight", 100.0).color(egui::Color32::from_gray(90)).width(1.0));
-            plot.line(
-                Line::new("ground carried", PlotPoints::new(series.ground.clone()))
-                    .color(egui::Color32::from_rgb(80, 230, 100))
-                    .width(1.5),
-            );
-            plot.line(
-                Line::new("residual", PlotPoints::new(series.residual.clone()))
-                    .color(egui::Color32::from_rgb(255, 60, 150))
-                    .width(1.5),
-            );
+            plot.line(Line::new("ground carried", PlotPoints::new(series.ground.clone())).color(egui::Color32::from_rgb(80, 230, 100)).width(1.5));
+            plot.line(Line::new("residual", PlotPoints::new(series.residual.clone())).color(egui::Color32::from_rgb(255, 60, 150)).width(1.5));
             frame_marks(plot, playback, current);
         });
 }
 
 /// Draws the plot; `mean` is the cached [`mean_error_series`].
-pub fn error_plot(
-    ui: &mut egui::Ui,
-    playback: &Playback,
-    mean: &[[f64; 2]],
-    joint: Option<usize>,
-    current: usize,
-) {
+pub fn error_plot(ui: &mut egui::Ui, playback: &Playback, mean: &[[f64; 2]], joint: Option<usize>, current: usize) {
     Plot::new("error plot")
         .legend(Legend::default())
         .x_axis_label("frame")
@@ -112,18 +75,10 @@ pub fn error_plot(
         .allow_scroll(false)
         .include_y(0.0)
         .show(ui, |plot| {
-            plot.line(
-                Line::new("whole body (mean)", PlotPoints::new(mean.to_vec()))
-                    .color(egui::Color32::from_rgb(120, 190, 255))
-                    .width(1.5),
-            );
+            plot.line(Line::new("whole body (mean)", PlotPoints::new(mean.to_vec())).color(egui::Color32::from_rgb(120, 190, 255)).width(1.5));
             if let Some(j) = joint {
                 let name = format!("joint {}", playback.joint_name(j));
-                plot.line(
-                    Line::new(name, PlotPoints::new(joint_error_series(playback, j)))
-                        .color(egui::Color32::from_rgb(255, 200, 40))
-                        .width(1.5),
-                );
+                plot.line(Line::new(name, PlotPoints::new(joint_error_series(playback, j))).color(egui::Color32::from_rgb(255, 200, 40)).width(1.5));
             }
             frame_marks(plot, playback, current);
         });

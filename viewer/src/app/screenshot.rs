@@ -40,13 +40,7 @@ impl Screenshot {
     /// Starts the delay now.
     pub fn new(request: ScreenshotRequest) -> Screenshot {
         let (tx, rx) = channel();
-        Screenshot {
-            request,
-            started: Instant::now(),
-            requested: false,
-            tx,
-            rx,
-        }
+        Screenshot { request, started: Instant::now(), requested: false, tx, rx }
     }
 
     /// Call once per frame. Asks egui for the screenshot when due (`content_ready`:
@@ -63,11 +57,10 @@ impl Screenshot {
             self.requested = true;
         }
         match self.rx.try_recv() {
-            Ok(image) => Some(
-                color_image_to_rgba(&image).and_then(|img| {
-                    write_png(&img, &self.request.path, self.request.overwrite, &self.request.inputs.iter().map(PathBuf::as_path).collect::<Vec<_>>()).map_err(|e| e.to_string())
-                }),
-            ),
+            Ok(image) => Some(color_image_to_rgba(&image).and_then(|img| {
+                write_png(&img, &self.request.path, self.request.overwrite, &self.request.inputs.iter().map(PathBuf::as_path).collect::<Vec<_>>())
+                    .map_err(|e| e.to_string())
+            })),
             Err(_) => {
                 ctx.request_repaint_after(Duration::from_millis(100));
                 None
@@ -84,6 +77,5 @@ impl Screenshot {
 fn color_image_to_rgba(image: &egui::ColorImage) -> Result<image::RgbaImage, String> {
     let [w, h] = image.size;
     let bytes: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
-    image::RgbaImage::from_raw(w as u32, h as u32, bytes)
-        .ok_or_else(|| "the screenshot has an inconsistent size".to_string())
+    image::RgbaImage::from_raw(w as u32, h as u32, bytes).ok_or_else(|| "the screenshot has an inconsistent size".to_string())
 }

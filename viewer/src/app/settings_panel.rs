@@ -11,80 +11,58 @@ const SELECTED: egui::Color32 = egui::Color32::from_rgb(255, 210, 40);
 /// Draws the editor for `config`. `joints` are the capture's joint names (one row each),
 /// `frame_time` the capture's seconds per frame (for the controller defaults shown when a gain is
 /// unset), `selected` the selected joint (its row is marked).
-pub fn settings_ui(
-    ui: &mut egui::Ui,
-    config: &mut SimConfig,
-    joints: &[String],
-    frame_time: f64,
-    selected: Option<usize>,
-) {
-    egui::Grid::new("settings grid")
-        .num_columns(3)
-        .spacing([8.0, 6.0])
-        .show(ui, |ui| {
-            ui.label("Model");
-            egui::ComboBox::from_id_salt("model")
-                .selected_text(config.model.name())
-                .show_ui(ui, |ui| {
-                    for m in MODELS {
-                        ui.selectable_value(&mut config.model, m, m.name());
-                    }
-                });
-            ui.end_row();
-
-            ui.label("Controller");
-            egui::ComboBox::from_id_salt("controller")
-                .selected_text(config.controller.name())
-                .show_ui(ui, |ui| {
-                    for c in CONTROLLERS {
-                        ui.selectable_value(&mut config.controller, c, c.name());
-                    }
-                });
-            ui.end_row();
-
-            // Unset gains show the controller's default (what the run will use) until edited.
-            let defaults = config.control_params(frame_time);
-            gain_row(ui, "kf", &mut config.kf, defaults.kf, 0.05);
-            gain_row(ui, "kvc", &mut config.kvc, defaults.kvc, 0.01);
-
-            ui.label("Order");
-            let shown = config.order.unwrap_or(defaults.order);
-            egui::ComboBox::from_id_salt("order")
-                .selected_text(shown.to_string())
-                .show_ui(ui, |ui| {
-                    for o in settings::allowed_orders() {
-                        if ui.selectable_label(shown == o, o.to_string()).clicked() {
-                            config.order = Some(o);
-                        }
-                    }
-                });
-            default_button(ui, &mut config.order);
-            ui.end_row();
+pub fn settings_ui(ui: &mut egui::Ui, config: &mut SimConfig, joints: &[String], frame_time: f64, selected: Option<usize>) {
+    egui::Grid::new("settings grid").num_columns(3).spacing([8.0, 6.0]).show(ui, |ui| {
+        ui.label("Model");
+        egui::ComboBox::from_id_salt("model").selected_text(config.model.name()).show_ui(ui, |ui| {
+            for m in MODELS {
+                ui.selectable_value(&mut config.model, m, m.name());
+            }
         });
+        ui.end_row();
+
+        ui.label("Controller");
+        egui::ComboBox::from_id_salt("controller").selected_text(config.controller.name()).show_ui(ui, |ui| {
+            for c in CONTROLLERS {
+                ui.selectable_value(&mut config.controller, c, c.name());
+            }
+        });
+        ui.end_row();
+
+        // Unset gains show the controller's default (what the run will use) until edited.
+        let defaults = config.control_params(frame_time);
+        gain_row(ui, "kf", &mut config.kf, defaults.kf, 0.05);
+        gain_row(ui, "kvc", &mut config.kvc, defaults.kvc, 0.01);
+
+        ui.label("Order");
+        let shown = config.order.unwrap_or(defaults.order);
+        egui::ComboBox::from_id_salt("order").selected_text(shown.to_string()).show_ui(ui, |ui| {
+            for o in settings::allowed_orders() {
+                if ui.selectable_label(shown == o, o.to_string()).clicked() {
+                    config.order = Some(o);
+                }
+            }
+        });
+        default_button(ui, &mut config.order);
+        ui.end_row();
+    });
 
     ui.separator();
     ui.strong("Joints");
-    egui::ScrollArea::vertical()
-        .id_salt("joint settings")
-        .max_height(320.0)
-        .show(ui, |ui| {
-            egui::Grid::new("joint grid")
-                .striped(true)
-                .num_columns(5)
-                .show(ui, |ui| {
-                    ui.label("joint");
-                    ui.label("kv scale")
-                        .on_hover_text("Whole-capture velocity scale Kv; ranged scales are kept as they are");
-                    ui.label("ctrl").on_hover_text("The controller drives this joint's body");
-                    ui.label("lock").on_hover_text("Weld the bodies that meet at this joint");
-                    ui.label("mass");
-                    ui.end_row();
-                    for (i, name) in joints.iter().enumerate() {
-                        joint_row(ui, config, name, Some(i) == selected);
-                        ui.end_row();
-                    }
-                });
+    egui::ScrollArea::vertical().id_salt("joint settings").max_height(320.0).show(ui, |ui| {
+        egui::Grid::new("joint grid").striped(true).num_columns(5).show(ui, |ui| {
+            ui.label("joint");
+            ui.label("kv scale").on_hover_text("Whole-capture velocity scale Kv; ranged scales are kept as they are");
+            ui.label("ctrl").on_hover_text("The controller drives this joint's body");
+            ui.label("lock").on_hover_text("Weld the bodies that meet at this joint");
+            ui.label("mass");
+            ui.end_row();
+            for (i, name) in joints.iter().enumerate() {
+                joint_row(ui, config, name, Some(i) == selected);
+                ui.end_row();
+            }
         });
+    });
 }
 
 /// One gain: the set value or the default, and a button that returns to the default.

@@ -24,13 +24,7 @@ pub struct Timeline {
 
 impl Default for Timeline {
     fn default() -> Timeline {
-        Timeline {
-            index: 0,
-            playing: true,
-            speed: 1.0,
-            looping: true,
-            clock: 0.0,
-        }
+        Timeline { index: 0, playing: true, speed: 1.0, looping: true, clock: 0.0 }
     }
 }
 
@@ -72,11 +66,7 @@ impl Timeline {
         }
         let n = frames as isize;
         let i = self.index as isize + delta;
-        self.index = if self.looping {
-            i.rem_euclid(n) as usize
-        } else {
-            i.clamp(0, n - 1) as usize
-        };
+        self.index = if self.looping { i.rem_euclid(n) as usize } else { i.clamp(0, n - 1) as usize };
     }
 
     /// Toggles play/pause; playing from the last frame restarts from the first.
@@ -92,13 +82,8 @@ impl Timeline {
         if ctx.egui_wants_keyboard_input() {
             return;
         }
-        let (space, left, right) = ctx.input(|i| {
-            (
-                i.key_pressed(egui::Key::Space),
-                i.key_pressed(egui::Key::ArrowLeft),
-                i.key_pressed(egui::Key::ArrowRight),
-            )
-        });
+        let (space, left, right) =
+            ctx.input(|i| (i.key_pressed(egui::Key::Space), i.key_pressed(egui::Key::ArrowLeft), i.key_pressed(egui::Key::ArrowRight)));
         if space {
             self.toggle(frames);
         }
@@ -139,20 +124,14 @@ impl Timeline {
                 self.clock = 0.0;
             }
             ui.separator();
-            egui::ComboBox::from_id_salt("speed")
-                .selected_text(format!("{}×", self.speed))
-                .width(60.0)
-                .show_ui(ui, |ui| {
-                    for s in SPEEDS {
-                        ui.selectable_value(&mut self.speed, s, format!("{s}×"));
-                    }
-                });
+            egui::ComboBox::from_id_salt("speed").selected_text(format!("{}×", self.speed)).width(60.0).show_ui(ui, |ui| {
+                for s in SPEEDS {
+                    ui.selectable_value(&mut self.speed, s, format!("{s}×"));
+                }
+            });
             ui.checkbox(&mut self.looping, "Loop");
             if let Some(d) = playback.diverged_at {
-                ui.colored_label(
-                    egui::Color32::from_rgb(255, 90, 80),
-                    format!("diverged after {}", playback.frame_number(d)),
-                );
+                ui.colored_label(egui::Color32::from_rgb(255, 90, 80), format!("diverged after {}", playback.frame_number(d)));
             }
         });
     }
@@ -178,10 +157,7 @@ mod tests {
 
     #[test]
     fn stops_at_the_end_without_looping() {
-        let mut t = Timeline {
-            looping: false,
-            ..Timeline::default()
-        };
+        let mut t = Timeline { looping: false, ..Timeline::default() };
         t.advance(5.0, 0.1, 10);
         assert_eq!(t.index, 9);
         assert!(!t.playing);
@@ -192,10 +168,7 @@ mod tests {
 
     #[test]
     fn stepping_pauses_and_clamps_or_wraps() {
-        let mut t = Timeline {
-            looping: false,
-            ..Timeline::default()
-        };
+        let mut t = Timeline { looping: false, ..Timeline::default() };
         t.step(-1, 5);
         assert_eq!(t.index, 0);
         assert!(!t.playing);
@@ -210,11 +183,7 @@ mod tests {
 
     #[test]
     fn shrinking_playback_clamps_index() {
-        let mut t = Timeline {
-            index: 50,
-            playing: false,
-            ..Timeline::default()
-        };
+        let mut t = Timeline { index: 50, playing: false, ..Timeline::default() };
         t.advance(0.1, 0.1, 10);
         assert_eq!(t.index, 9);
         t.advance(0.1, 0.1, 0);

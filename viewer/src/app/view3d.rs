@@ -32,13 +32,7 @@ impl ViewGpu {
         let blit = Blit::new(device, window_format, 1);
         let source = blit.bind(device, target.color_view());
         let max_side = device.limits().max_texture_dimension_2d;
-        ViewGpu {
-            renderer,
-            target,
-            blit,
-            source,
-            max_side,
-        }
+        ViewGpu { renderer, target, blit, source, max_side }
     }
 
     fn resize(&mut self, device: &wgpu::Device, size: (u32, u32)) {
@@ -75,12 +69,7 @@ impl egui_wgpu::CallbackTrait for SceneCallback {
         Vec::new()
     }
 
-    fn paint(
-        &self,
-        _info: egui::PaintCallbackInfo,
-        pass: &mut wgpu::RenderPass<'static>,
-        resources: &egui_wgpu::CallbackResources,
-    ) {
+    fn paint(&self, _info: egui::PaintCallbackInfo, pass: &mut wgpu::RenderPass<'static>, resources: &egui_wgpu::CallbackResources) {
         if let Some(gpu) = resources.get::<ViewGpu>() {
             gpu.blit.draw(pass, &gpu.source);
         }
@@ -103,13 +92,7 @@ pub struct View3d {
 
 impl Default for View3d {
     fn default() -> View3d {
-        View3d {
-            camera: OrbitCamera::default(),
-            follow_root: false,
-            forces: None,
-            framed: false,
-            size_px: (800, 600),
-        }
+        View3d { camera: OrbitCamera::default(), follow_root: false, forces: None, framed: false, size_px: (800, 600) }
     }
 }
 
@@ -161,31 +144,19 @@ impl View3d {
 
     /// Draws the view filling `ui`, handling mouse input; returns hover/click results.
     /// Camera input is applied before the frame is built, so the picture never lags the mouse.
-    pub fn ui(
-        &mut self,
-        ui: &mut egui::Ui,
-        playback: &Playback,
-        index: usize,
-        highlight: Option<usize>,
-    ) -> ViewInput {
+    pub fn ui(&mut self, ui: &mut egui::Ui, playback: &Playback, index: usize, highlight: Option<usize>) -> ViewInput {
         let rect = ui.available_rect_before_wrap();
         let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
         let ppp = ui.ctx().pixels_per_point();
-        self.size_px = (
-            (rect.width() * ppp).round().max(1.0) as u32,
-            (rect.height() * ppp).round().max(1.0) as u32,
-        );
+        self.size_px = ((rect.width() * ppp).round().max(1.0) as u32, (rect.height() * ppp).round().max(1.0) as u32);
         let aspect = rect.width().max(1.0) / rect.height().max(1.0);
 
         let delta = response.drag_delta();
         if response.dragged_by(egui::PointerButton::Primary) {
             self.camera.orbit(-delta.x * 0.01, delta.y * 0.01);
-        } else if response.dragged_by(egui::PointerButton::Secondary)
-            || response.dragged_by(egui::PointerButton::Middle)
-        {
+        } else if response.dragged_by(egui::PointerButton::Secondary) || response.dragged_by(egui::PointerButton::Middle) {
             self.follow_root = false;
-            self.camera
-                .pan(delta.x / rect.height().max(1.0), delta.y / rect.height().max(1.0));
+            self.camera.pan(delta.x / rect.height().max(1.0), delta.y / rect.height().max(1.0));
         }
         if response.hovered() {
             let scroll = ui.input(|i| i.smooth_scroll_delta.y);
@@ -197,13 +168,9 @@ impl View3d {
         let frame = self.scene(playback, index, highlight);
         let mut input = ViewInput::default();
         let pointer_joint = |pos: egui::Pos2| {
-            let ndc = Vec2::new(
-                (pos.x - rect.left()) / rect.width().max(1.0) * 2.0 - 1.0,
-                1.0 - (pos.y - rect.top()) / rect.height().max(1.0) * 2.0,
-            );
+            let ndc = Vec2::new((pos.x - rect.left()) / rect.width().max(1.0) * 2.0 - 1.0, 1.0 - (pos.y - rect.top()) / rect.height().max(1.0) * 2.0);
             let ray = frame.camera.ray(ndc, aspect);
-            pick::pick(&ray, &frame.bodies, &frame.ghost_joints, GHOST_JOINT_RADIUS).and_then(|hit| match hit
-            {
+            pick::pick(&ray, &frame.bodies, &frame.ghost_joints, GHOST_JOINT_RADIUS).and_then(|hit| match hit {
                 Hit::Body(b) => frame.body_joint.get(b).copied(),
                 Hit::GhostJoint(j) => Some(j),
             })
@@ -218,18 +185,14 @@ impl View3d {
         }
 
         let size_px = self.size_px;
-        ui.painter().add(egui_wgpu::Callback::new_paint_callback(
-            rect,
-            SceneCallback { frame, size_px },
-        ));
+        ui.painter().add(egui_wgpu::Callback::new_paint_callback(rect, SceneCallback { frame, size_px }));
 
         if let Some(j) = input.hovered_joint
             && !response.dragged()
         {
             response.on_hover_text_at_pointer(joint_tooltip(playback, index, j));
             // The tooltip appears after a short rest; make sure a frame is drawn then.
-            ui.ctx()
-                .request_repaint_after(std::time::Duration::from_millis(600));
+            ui.ctx().request_repaint_after(std::time::Duration::from_millis(600));
         }
         input
     }
@@ -264,11 +227,7 @@ mod tests {
 
     #[test]
     fn tooltip_names_joint_and_error() {
-        let p = Playback {
-            joint_names: vec!["hip".into(), "knee".into()],
-            sq_error: vec![vec![0.5, 0.25]],
-            ..Default::default()
-        };
+        let p = Playback { joint_names: vec!["hip".into(), "knee".into()], sq_error: vec![vec![0.5, 0.25]], ..Default::default() };
         assert_eq!(joint_tooltip(&p, 0, 1), "knee\nsquared error: 0.25000");
         assert_eq!(joint_tooltip(&p, 3, 0), "hip");
     }

@@ -39,10 +39,7 @@ pub fn capsule_mesh(rings: u32, segments: u32) -> (Vec<MeshVertex>, Vec<u32>) {
         for s in 0..=segments {
             let phi = s as f32 / segments as f32 * std::f32::consts::TAU;
             let (sp, cp) = phi.sin_cos();
-            vertices.push(MeshVertex {
-                dir: [st * cp, ct, -st * sp],
-                end,
-            });
+            vertices.push(MeshVertex { dir: [st * cp, ct, -st * sp], end });
         }
     }
     let stride = segments + 1;

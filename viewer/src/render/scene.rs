@@ -40,11 +40,7 @@ struct Instance {
 
 impl Instance {
     fn new(a: Vec3, b: Vec3, radius: f32, color: Vec4) -> Instance {
-        Instance {
-            a_radius: a.extend(radius).to_array(),
-            b: b.extend(0.0).to_array(),
-            color: color.to_array(),
-        }
+        Instance { a_radius: a.extend(radius).to_array(), b: b.extend(0.0).to_array(), color: color.to_array() }
     }
 
     fn is_finite(&self) -> bool {
@@ -98,21 +94,14 @@ impl SceneRenderer {
             entries: &[wgpu::BindGroupLayoutEntry {
                 binding: 0,
                 visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
+                ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
                 count: None,
             }],
         });
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("scene globals"),
             layout: &layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: globals.as_entire_binding(),
-            }],
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() }],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("scene"),
@@ -170,12 +159,7 @@ impl SceneRenderer {
             view_proj: cam.view_proj(aspect).to_cols_array_2d(),
             eye: cam.eye().extend(1.0).to_array(),
             light_dir: Vec3::new(0.35, 1.0, 0.55).normalize().extend(0.0).to_array(),
-            grid: [
-                cam.target.x,
-                frame.floor_height.unwrap_or(0.0),
-                cam.target.z,
-                grid_half,
-            ],
+            grid: [cam.target.x, frame.floor_height.unwrap_or(0.0), cam.target.z, grid_half],
         };
         queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
         self.draw_grid = frame.floor_height.is_some_and(f32::is_finite);
@@ -256,11 +240,7 @@ fn build_instances(frame: &SceneFrame) -> (Vec<Instance>, Vec<Instance>) {
             .iter()
             .enumerate()
             .map(|(j, &p)| {
-                let color = if Some(j) == hl {
-                    palette::GHOST_HIGHLIGHT
-                } else {
-                    palette::GHOST
-                };
+                let color = if Some(j) == hl { palette::GHOST_HIGHLIGHT } else { palette::GHOST };
                 Instance::new(p, p, GHOST_JOINT_RADIUS, color)
             })
             .filter(Instance::is_finite),
@@ -270,12 +250,7 @@ fn build_instances(frame: &SceneFrame) -> (Vec<Instance>, Vec<Instance>) {
             ForceKind::Residual => palette::RESIDUAL,
             ForceKind::Ground => palette::GROUND,
         };
-        ghost.extend(
-            arrow_parts(arrow.tail, arrow.tip)
-                .into_iter()
-                .map(|(a, b, r)| Instance::new(a, b, r, color))
-                .filter(Instance::is_finite),
-        );
+        ghost.extend(arrow_parts(arrow.tail, arrow.tip).into_iter().map(|(a, b, r)| Instance::new(a, b, r, color)).filter(Instance::is_finite));
     }
     (opaque, ghost)
 }
@@ -320,54 +295,19 @@ fn make_pipeline(
     let alpha = Some(wgpu::BlendState::ALPHA_BLENDING);
     let back = Some(wgpu::Face::Back);
     let less = wgpu::CompareFunction::Less;
-    let (label, vs, fs, buffers, blend, depth_write, depth_compare, cull): (_, _, _, &[_], _, _, _, _) =
-        match kind {
-            PipelineKind::Body => (
-                "scene bodies",
-                "vs_body",
-                "fs_body",
-                &body_buffers,
-                None,
-                true,
-                less,
-                back,
-            ),
-            PipelineKind::Ghost => (
-                "scene ghost",
-                "vs_body",
-                "fs_body",
-                &body_buffers,
-                alpha,
-                false,
-                less,
-                back,
-            ),
-            PipelineKind::HiddenGhost => (
-                "scene hidden ghost",
-                "vs_body",
-                "fs_ghost_hidden",
-                &body_buffers,
-                alpha,
-                false,
-                wgpu::CompareFunction::Greater,
-                back,
-            ),
-            PipelineKind::Grid => ("scene grid", "vs_grid", "fs_grid", &[], alpha, true, less, None),
-        };
-    let fs = if encode {
-        format!("{fs}_encode")
-    } else {
-        fs.to_string()
+    let (label, vs, fs, buffers, blend, depth_write, depth_compare, cull): (_, _, _, &[_], _, _, _, _) = match kind {
+        PipelineKind::Body => ("scene bodies", "vs_body", "fs_body", &body_buffers, None, true, less, back),
+        PipelineKind::Ghost => ("scene ghost", "vs_body", "fs_body", &body_buffers, alpha, false, less, back),
+        PipelineKind::HiddenGhost => {
+            ("scene hidden ghost", "vs_body", "fs_ghost_hidden", &body_buffers, alpha, false, wgpu::CompareFunction::Greater, back)
+        }
+        PipelineKind::Grid => ("scene grid", "vs_grid", "fs_grid", &[], alpha, true, less, None),
     };
+    let fs = if encode { format!("{fs}_encode") } else { fs.to_string() };
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
         layout: Some(layout),
-        vertex: wgpu::VertexState {
-            module: shader,
-            entry_point: Some(vs),
-            compilation_options: Default::default(),
-            buffers,
-        },
+        vertex: wgpu::VertexState { module: shader, entry_point: Some(vs), compilation_options: Default::default(), buffers },
         primitive: wgpu::PrimitiveState {
             topology: wgpu::PrimitiveTopology::TriangleList,
             front_face: wgpu::FrontFace::Ccw,
@@ -381,19 +321,12 @@ fn make_pipeline(
             stencil: Default::default(),
             bias: Default::default(),
         }),
-        multisample: wgpu::MultisampleState {
-            count: sample_count,
-            ..Default::default()
-        },
+        multisample: wgpu::MultisampleState { count: sample_count, ..Default::default() },
         fragment: Some(wgpu::FragmentState {
             module: shader,
             entry_point: Some(&fs),
             compilation_options: Default::default(),
-            targets: &[Some(wgpu::ColorTargetState {
-                format,
-                blend,
-                write_mask: wgpu::ColorWrites::ALL,
-            })],
+            targets: &[Some(wgpu::ColorTargetState { format, blend, write_mask: wgpu::ColorWrites::ALL })],
         }),
         multiview_mask: None,
         cache: None,
@@ -409,16 +342,7 @@ mod tests {
     fn frame() -> SceneFrame {
         SceneFrame {
             camera: OrbitCamera::default(),
-            bodies: vec![
-                PlacedShape::Sphere {
-                    center: Vec3::ZERO,
-                    radius: 0.1,
-                },
-                PlacedShape::Sphere {
-                    center: Vec3::NAN,
-                    radius: 0.1,
-                },
-            ],
+            bodies: vec![PlacedShape::Sphere { center: Vec3::ZERO, radius: 0.1 }, PlacedShape::Sphere { center: Vec3::NAN, radius: 0.1 }],
             body_joint: vec![1],
             ghost_joints: vec![Vec3::ZERO, Vec3::Y],
             bones: vec![(0, 1), (0, 9)],

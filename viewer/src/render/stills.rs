@@ -68,9 +68,7 @@ impl Headless {
         };
         let adapter = match request(false) {
             Ok(adapter) => adapter,
-            Err(hw_err) => request(true).map_err(|sw_err| {
-                RenderError::NoAdapter(format!("hardware: {hw_err}; fallback: {sw_err}"))
-            })?,
+            Err(hw_err) => request(true).map_err(|sw_err| RenderError::NoAdapter(format!("hardware: {hw_err}; fallback: {sw_err}")))?,
         };
         let info = adapter.get_info();
         let adapter_name = format!("{} ({:?})", info.name, info.backend);
@@ -80,27 +78,13 @@ impl Headless {
             ..Default::default()
         }))
         .map_err(|e| RenderError::Device(e.to_string()))?;
-        Ok(Headless {
-            device,
-            queue,
-            adapter_name,
-            adapter,
-        })
+        Ok(Headless { device, queue, adapter_name, adapter })
     }
 
     /// Largest MSAA sample count (≤ `wanted`) usable for stills on this adapter.
     fn still_samples(&self, wanted: u32) -> u32 {
-        let ok = |format, n| {
-            self.adapter
-                .get_texture_format_features(format)
-                .flags
-                .sample_count_supported(n)
-        };
-        if ok(STILL_FORMAT, wanted) && ok(super::scene::DEPTH_FORMAT, wanted) {
-            wanted
-        } else {
-            1
-        }
+        let ok = |format, n| self.adapter.get_texture_format_features(format).flags.sample_count_supported(n);
+        if ok(STILL_FORMAT, wanted) && ok(super::scene::DEPTH_FORMAT, wanted) { wanted } else { 1 }
     }
 }
 
@@ -113,21 +97,14 @@ pub fn render_stills(frames: &[SceneFrame], size: (u32, u32)) -> Result<RgbaImag
 }
 
 /// Like [`render_stills`], on a device already opened with [`Headless::open`].
-pub fn render_stills_on(
-    gpu: &Headless,
-    frames: &[SceneFrame],
-    size: (u32, u32),
-) -> Result<RgbaImage, RenderError> {
+pub fn render_stills_on(gpu: &Headless, frames: &[SceneFrame], size: (u32, u32)) -> Result<RgbaImage, RenderError> {
     check_request(frames, size)?;
     let (w, h) = size;
     let max_dim = gpu.device.limits().max_texture_dimension_2d;
     if w > max_dim || h > max_dim {
-        return Err(RenderError::InvalidRequest(format!(
-            "panel size {w}x{h} exceeds the adapter's limit of {max_dim}"
-        )));
+        return Err(RenderError::InvalidRequest(format!("panel size {w}x{h} exceeds the adapter's limit of {max_dim}")));
     }
-    let padded_row =
-        (w * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let padded_row = (w * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
     let panel_bytes = u64::from(padded_row) * u64::from(h);
     let total = panel_bytes * frames.len() as u64;
     let max_buffer = gpu.device.limits().max_buffer_size;
@@ -160,13 +137,7 @@ pub fn render_stills_on(
 }
 
 /// Renders each frame and copies it into one mapped-back buffer, `panel_bytes` per frame.
-fn render_panels(
-    gpu: &Headless,
-    frames: &[SceneFrame],
-    (w, h): (u32, u32),
-    padded_row: u32,
-    panel_bytes: u64,
-) -> Result<Vec<u8>, RenderError> {
+fn render_panels(gpu: &Headless, frames: &[SceneFrame], (w, h): (u32, u32), padded_row: u32, panel_bytes: u64) -> Result<Vec<u8>, RenderError> {
     let device = &gpu.device;
     let mut renderer = SceneRenderer::new(device, STILL_FORMAT, gpu.still_samples(STILL_SAMPLES));
     let target = SceneTarget::new(device, &renderer, (w, h));
@@ -185,17 +156,9 @@ fn render_panels(
             target.color_texture().as_image_copy(),
             wgpu::TexelCopyBufferInfo {
                 buffer: &readback,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: panel_bytes * i as u64,
-                    bytes_per_row: Some(padded_row),
-                    rows_per_image: Some(h),
-                },
+                layout: wgpu::TexelCopyBufferLayout { offset: panel_bytes * i as u64, bytes_per_row: Some(padded_row), rows_per_image: Some(h) },
             },
-            wgpu::Extent3d {
-                width: w,
-                height: h,
-                depth_or_array_layers: 1,
-            },
+            wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
         );
         gpu.queue.submit([encoder.finish()]);
     }
@@ -207,9 +170,7 @@ fn check_request(frames: &[SceneFrame], (w, h): (u32, u32)) -> Result<(), Render
         return Err(RenderError::InvalidRequest("no frames to render".into()));
     }
     if w == 0 || h == 0 {
-        return Err(RenderError::InvalidRequest(format!(
-            "panel size {w}x{h} is empty"
-        )));
+        return Err(RenderError::InvalidRequest(format!("panel size {w}x{h} is empty")));
     }
     if u64::from(w) * frames.len() as u64 > u64::from(u32::MAX) {
         return Err(RenderError::InvalidRequest("combined image is too wide".into()));
@@ -224,17 +185,11 @@ fn read_buffer(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>, 
         // The receiver only goes away if this function has already returned.
         let _ = tx.send(result);
     });
-    device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| RenderError::Gpu(e.to_string()))?;
+    device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Gpu(e.to_string()))?;
     rx.recv()
         .map_err(|e| RenderError::Gpu(format!("readback never completed: {e}")))?
         .map_err(|e| RenderError::Gpu(format!("readback failed: {e}")))?;
-    let data = buffer
-        .slice(..)
-        .get_mapped_range()
-        .map_err(|e| RenderError::Gpu(format!("could not read the mapped buffer: {e}")))?
-        .to_vec();
+    let data = buffer.slice(..).get_mapped_range().map_err(|e| RenderError::Gpu(format!("could not read the mapped buffer: {e}")))?.to_vec();
     buffer.unmap();
     Ok(data)
 }
@@ -253,10 +208,7 @@ pub fn encode_png(image: &RgbaImage) -> Result<Vec<u8>, RenderError> {
 /// whether an existing file may be replaced; the files in `inputs` never are.
 pub fn write_png(image: &RgbaImage, path: &Path, overwrite: Overwrite, inputs: &[&Path]) -> Result<(), RenderError> {
     let bytes = encode_png(image)?;
-    write_bytes(path, overwrite, inputs, &bytes).map_err(|e| RenderError::Write {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    })
+    write_bytes(path, overwrite, inputs, &bytes).map_err(|e| RenderError::Write { path: path.display().to_string(), message: e.to_string() })
 }
 
 /// Saves `image` as PNG at `path`, atomically, replacing an existing file but never one of
@@ -271,10 +223,7 @@ mod tests {
 
     #[test]
     fn empty_requests_are_rejected_before_touching_the_gpu() {
-        assert!(matches!(
-            render_stills(&[], (10, 10)),
-            Err(RenderError::InvalidRequest(_))
-        ));
+        assert!(matches!(render_stills(&[], (10, 10)), Err(RenderError::InvalidRequest(_))));
     }
 
     #[test]

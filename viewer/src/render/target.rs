@@ -17,11 +17,7 @@ impl SceneTarget {
     /// Creates textures of `size` (clamped to at least 1×1) matching `renderer`'s format and sample count.
     pub fn new(device: &wgpu::Device, renderer: &SceneRenderer, size: (u32, u32)) -> SceneTarget {
         let size = (size.0.max(1), size.1.max(1));
-        let extent = wgpu::Extent3d {
-            width: size.0,
-            height: size.1,
-            depth_or_array_layers: 1,
-        };
+        let extent = wgpu::Extent3d { width: size.0, height: size.1, depth_or_array_layers: 1 };
         let texture = |label, format, samples, usage| {
             device.create_texture(&wgpu::TextureDescriptor {
                 label: Some(label),
@@ -40,34 +36,13 @@ impl SceneTarget {
             "scene colour",
             format,
             1,
-            wgpu::TextureUsages::RENDER_ATTACHMENT
-                | wgpu::TextureUsages::TEXTURE_BINDING
-                | wgpu::TextureUsages::COPY_SRC,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC,
         );
-        let msaa_view = (samples > 1).then(|| {
-            texture(
-                "scene msaa colour",
-                format,
-                samples,
-                wgpu::TextureUsages::RENDER_ATTACHMENT,
-            )
-            .create_view(&Default::default())
-        });
-        let depth_view = texture(
-            "scene depth",
-            DEPTH_FORMAT,
-            samples,
-            wgpu::TextureUsages::RENDER_ATTACHMENT,
-        )
-        .create_view(&Default::default());
+        let msaa_view = (samples > 1)
+            .then(|| texture("scene msaa colour", format, samples, wgpu::TextureUsages::RENDER_ATTACHMENT).create_view(&Default::default()));
+        let depth_view = texture("scene depth", DEPTH_FORMAT, samples, wgpu::TextureUsages::RENDER_ATTACHMENT).create_view(&Default::default());
         let color_view = color.create_view(&Default::default());
-        SceneTarget {
-            size,
-            color,
-            color_view,
-            msaa_view,
-            depth_view,
-        }
+        SceneTarget { size, color, color_view, msaa_view, depth_view }
     }
 
     /// Size in pixels.
@@ -97,17 +72,11 @@ impl SceneTarget {
                 view,
                 depth_slice: None,
                 resolve_target,
-                ops: wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(palette::BACKGROUND),
-                    store: wgpu::StoreOp::Store,
-                },
+                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(palette::BACKGROUND), store: wgpu::StoreOp::Store },
             })],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &self.depth_view,
-                depth_ops: Some(wgpu::Operations {
-                    load: wgpu::LoadOp::Clear(1.0),
-                    store: wgpu::StoreOp::Discard,
-                }),
+                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
                 stencil_ops: None,
             }),
             timestamp_writes: None,

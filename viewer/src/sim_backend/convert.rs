@@ -20,10 +20,7 @@ pub fn playback_from_run(prepared: &PreparedCapture, out: &RunOutput, space: &Re
         ));
     }
     if out.trace.len() + 1 != frames {
-        return Err(format!(
-            "the run recorded {} error rows for {frames} frames; it must be run with the trace recorded",
-            out.trace.len()
-        ));
+        return Err(format!("the run recorded {} error rows for {frames} frames; it must be run with the trace recorded", out.trace.len()));
     }
     if let Some((i, &f)) = out.frames.iter().enumerate().find(|&(i, &f)| f != first_frame + i) {
         return Err(format!("recorded frame {i} is file frame {f}, expected {}", first_frame + i));
@@ -34,31 +31,14 @@ pub fn playback_from_run(prepared: &PreparedCapture, out: &RunOutput, space: &Re
             .map(|k| prepared.positions(k))
             .ok_or_else(|| format!("the run has frame {f}, which the capture does not"))
     };
-    let ghost = out
-        .frames
-        .iter()
-        .map(|&f| Ok(mocap(f)?.iter().map(|&p| space.point(p)).collect()))
-        .collect::<Result<Vec<Vec<_>>, String>>()?;
+    let ghost = out.frames.iter().map(|&f| Ok(mocap(f)?.iter().map(|&p| space.point(p)).collect())).collect::<Result<Vec<Vec<_>>, String>>()?;
     // The trace starts at the second frame; the first is the initial pose, measured here the
     // same way (squared distance of each simulated reference point from its joint).
-    let start_error = mocap(first_frame)?
-        .iter()
-        .zip(&out.positions[0])
-        .map(|(m, s)| m.distance_squared(*s) as f32)
-        .collect();
+    let start_error = mocap(first_frame)?.iter().zip(&out.positions[0]).map(|(m, s)| m.distance_squared(*s) as f32).collect();
     let sq_error = std::iter::once(start_error).chain(out.trace.iter().cloned()).collect();
-    let bodies = out
-        .poses
-        .iter()
-        .map(|row| row.iter().map(|pose| body_shape(pose, space)).collect())
-        .collect();
+    let bodies = out.poses.iter().map(|row| row.iter().map(|pose| body_shape(pose, space)).collect()).collect();
     let body_joint = out.poses[0].iter().map(|p| p.joint).collect();
-    let bones = prepared
-        .parent
-        .iter()
-        .enumerate()
-        .filter_map(|(child, parent)| parent.map(|p| (p, child)))
-        .collect();
+    let bones = prepared.parent.iter().enumerate().filter_map(|(child, parent)| parent.map(|p| (p, child))).collect();
     let forces = run_forces(prepared, out, space, &ghost)?;
     let playback = Playback {
         frame_time: prepared.frame_time,
@@ -92,8 +72,7 @@ pub fn run_forces(prepared: &PreparedCapture, out: &RunOutput, space: &RenderSpa
         return Ok(None);
     }
     let first = ghost.first().map_or(&[][..], Vec::as_slice);
-    let figure_height = first.iter().map(|p| p.y).fold(f32::NEG_INFINITY, f32::max)
-        - first.iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
+    let figure_height = first.iter().map(|p| p.y).fold(f32::NEG_INFINITY, f32::max) - first.iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
     let root = prepared.parent.iter().position(Option::is_none).unwrap_or(0);
     let floor = out.info.floor.map(|f| space.height(f));
     // `physics` starts at the second frame, as the simulated positions' second row does.
@@ -151,9 +130,6 @@ mod tests {
         assert!(b.distance(Vec3::new(0.0, 1.0, -0.5)) < 1e-5, "{b}");
         assert!((radius - 0.1).abs() < 1e-6);
         let sphere = BodyPose { half: DVec3::ZERO, base: None, ..pose };
-        assert_eq!(
-            body_shape(&sphere, &space),
-            PlacedShape::Sphere { center: Vec3::new(0.0, 1.0, 0.0), radius: 0.1 }
-        );
+        assert_eq!(body_shape(&sphere, &space), PlacedShape::Sphere { center: Vec3::new(0.0, 1.0, 0.0), radius: 0.1 });
     }
 }

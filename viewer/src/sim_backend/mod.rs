@@ -69,11 +69,7 @@ impl SimBackend {
     }
 
     /// [`Self::simulated`], reporting the fraction of frames simulated to `progress`.
-    pub fn simulated_with_progress(
-        &self,
-        config: &SimConfig,
-        progress: &dyn Fn(f32),
-    ) -> Result<Arc<SimulatedRun>, String> {
+    pub fn simulated_with_progress(&self, config: &SimConfig, progress: &dyn Fn(f32)) -> Result<Arc<SimulatedRun>, String> {
         if let Some(last) = self.last.lock().map_err(|_| poisoned())?.as_ref()
             && last.config == *config
         {
@@ -105,11 +101,7 @@ impl SimBackend {
 
 /// The render space of a run: its up axis and metres per unit.
 pub fn render_space(out: &RunOutput) -> Result<RenderSpace, String> {
-    let metres = if out.info.metres_per_unit.is_finite() && out.info.metres_per_unit > 0.0 {
-        out.info.metres_per_unit
-    } else {
-        out.info.unit_scale
-    };
+    let metres = if out.info.metres_per_unit.is_finite() && out.info.metres_per_unit > 0.0 { out.info.metres_per_unit } else { out.info.unit_scale };
     RenderSpace::new(out.info.up, metres)
 }
 
@@ -119,11 +111,7 @@ fn poisoned() -> String {
 
 impl Backend for SimBackend {
     fn capture_info(&self) -> CaptureInfo {
-        let name = self
-            .source
-            .path
-            .file_name()
-            .map_or_else(|| self.source.path.display().to_string(), |n| n.to_string_lossy().into_owned());
+        let name = self.source.path.file_name().map_or_else(|| self.source.path.display().to_string(), |n| n.to_string_lossy().into_owned());
         let (joint_names, frame_time) = match self.current() {
             Ok(l) => (l.prepared.names.clone(), l.prepared.frame_time),
             Err(_) => (Vec::new(), 0.0),

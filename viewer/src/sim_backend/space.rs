@@ -18,18 +18,12 @@ impl RenderSpace {
     /// The space of a capture whose up axis is `up` and whose unit is `metres_per_unit` metres.
     pub fn new(up: UpAxis, metres_per_unit: f64) -> Result<RenderSpace, String> {
         if !(metres_per_unit.is_finite() && metres_per_unit > 0.0) {
-            return Err(format!(
-                "the run reported {metres_per_unit} metres per BVH unit; expected a positive number"
-            ));
+            return Err(format!("the run reported {metres_per_unit} metres per BVH unit; expected a positive number"));
         }
         let up = up.vector();
         // For -Y the shortest arc is half a turn about an arbitrary axis; pick X so that the
         // figure is only turned upside up, not mirrored.
-        let rotation = if up.dot(DVec3::Y) < -0.5 {
-            DQuat::from_rotation_x(std::f64::consts::PI)
-        } else {
-            DQuat::from_rotation_arc(up, DVec3::Y)
-        };
+        let rotation = if up.dot(DVec3::Y) < -0.5 { DQuat::from_rotation_x(std::f64::consts::PI) } else { DQuat::from_rotation_arc(up, DVec3::Y) };
         Ok(RenderSpace { rotation, scale: metres_per_unit, up })
     }
 

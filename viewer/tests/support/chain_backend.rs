@@ -37,18 +37,13 @@ pub struct ChainBackend {
 
 impl Default for ChainBackend {
     fn default() -> ChainBackend {
-        ChainBackend {
-            frames: 120,
-            frame_delay: Duration::ZERO,
-        }
+        ChainBackend { frames: 120, frame_delay: Duration::ZERO }
     }
 }
 
 /// Joint names: the pivot, then the end of each link.
 pub fn joint_names() -> Vec<String> {
-    std::iter::once("pivot".to_string())
-        .chain((1..=LINKS).map(|i| format!("link{i}")))
-        .collect()
+    std::iter::once("pivot".to_string()).chain((1..=LINKS).map(|i| format!("link{i}"))).collect()
 }
 
 /// `kf` when the settings leave it unset.
@@ -56,12 +51,7 @@ pub const DEFAULT_KF: f64 = 3.0;
 
 /// The settings the demo starts with.
 pub fn default_settings() -> SimConfig {
-    SimConfig {
-        model: BodyModel::Skeleton,
-        controller: ControllerKind::Paper,
-        kf: Some(DEFAULT_KF),
-        ..SimConfig::default()
-    }
+    SimConfig { model: BodyModel::Skeleton, controller: ControllerKind::Paper, kf: Some(DEFAULT_KF), ..SimConfig::default() }
 }
 
 /// Swing angle of link `k` at time `t` (seconds).
@@ -109,18 +99,8 @@ impl ChainBackend {
                 .collect();
             let g = chain(&mocap, t);
             let b = chain(&sim, t);
-            let mut shapes: Vec<PlacedShape> = b
-                .windows(2)
-                .map(|w| PlacedShape::Capsule {
-                    a: w[0],
-                    b: w[1],
-                    radius: 0.05,
-                })
-                .collect();
-            shapes.push(PlacedShape::Sphere {
-                center: b[LINKS],
-                radius: 0.09,
-            });
+            let mut shapes: Vec<PlacedShape> = b.windows(2).map(|w| PlacedShape::Capsule { a: w[0], b: w[1], radius: 0.05 }).collect();
+            shapes.push(PlacedShape::Sphere { center: b[LINKS], radius: 0.09 });
             sq_error.push(g.iter().zip(&b).map(|(x, y)| x.distance_squared(*y)).collect());
             ghost.push(g);
             bodies.push(shapes);
@@ -147,12 +127,7 @@ impl ChainBackend {
 
 impl Backend for ChainBackend {
     fn capture_info(&self) -> CaptureInfo {
-        CaptureInfo {
-            name: "swinging chain (test double)".into(),
-            source: None,
-            joint_names: joint_names(),
-            frame_time: 1.0 / 30.0,
-        }
+        CaptureInfo { name: "swinging chain (test double)".into(), source: None, joint_names: joint_names(), frame_time: 1.0 / 30.0 }
     }
 
     fn simulate(&self, s: &SimConfig, progress: &dyn Fn(f32)) -> Result<Playback, String> {
@@ -161,14 +136,8 @@ impl Backend for ChainBackend {
 
     fn export_bvh(&self, s: &SimConfig, path: &Path) -> Result<(), String> {
         let p = self.run(s, &|_| {});
-        let mut text = String::from(
-            "HIERARCHY\nROOT pivot\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xposition Yposition Zposition\n}\nMOTION\n",
-        );
-        text.push_str(&format!(
-            "Frames: {}\nFrame Time: {}\n",
-            p.num_frames(),
-            p.frame_time
-        ));
+        let mut text = String::from("HIERARCHY\nROOT pivot\n{\n  OFFSET 0 0 0\n  CHANNELS 3 Xposition Yposition Zposition\n}\nMOTION\n");
+        text.push_str(&format!("Frames: {}\nFrame Time: {}\n", p.num_frames(), p.frame_time));
         for frame in &p.ghost {
             let root = frame.first().copied().unwrap_or_default();
             text.push_str(&format!("{} {} {}\n", root.x, root.y, root.z));
@@ -179,14 +148,8 @@ impl Backend for ChainBackend {
     fn metrics_json(&self, s: &SimConfig) -> Result<String, String> {
         let p = self.run(s, &|_| {});
         let n = p.num_frames().max(1) as f32;
-        let mean = (0..p.num_frames())
-            .filter_map(|i| p.mean_sq_error(i))
-            .sum::<f32>()
-            / n;
-        Ok(format!(
-            "{{\"frames\": {}, \"mean_sq_error\": {mean}}}",
-            p.num_frames()
-        ))
+        let mean = (0..p.num_frames()).filter_map(|i| p.mean_sq_error(i)).sum::<f32>() / n;
+        Ok(format!("{{\"frames\": {}, \"mean_sq_error\": {mean}}}", p.num_frames()))
     }
 
     fn load_scenario(&self, path: &Path) -> Result<SimConfig, String> {

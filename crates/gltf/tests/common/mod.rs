@@ -23,11 +23,7 @@ pub const Z_UP: &str = "other/pybvh_bvh_test1.bvh";
 /// Small captures from the shared collection: [`Z_UP`]; iClone CC_Base, whose offsets are Z-up
 /// and in centimetres, with zero-length End Sites (its root turns the figure Y-up in the
 /// world); and a file whose every joint has position channels.
-pub const SHARED: [&str; 3] = [
-    Z_UP,
-    "cmu/variants/002_03_iclone_ccbase.bvh",
-    "other/avatar_Reference_all_joints_6ch.bvh",
-];
+pub const SHARED: [&str; 3] = [Z_UP, "cmu/variants/002_03_iclone_ccbase.bvh", "other/avatar_Reference_all_joints_6ch.bvh"];
 
 /// A capture from the shared collection, or `None` (after saying so) when it is not there.
 pub fn shared(name: &str) -> Option<Capture> {
