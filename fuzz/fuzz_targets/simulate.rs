@@ -265,13 +265,19 @@ fuzz_target!(|input: Input| {
         return;
     };
     // The scenario as a file would give it: written as TOML and read back.
-    let generated = input.scenario.config(&input.capture.names());
-    let toml = Scenario::to_toml(&generated);
-    let config = match Scenario::parse(&toml, Path::new("fuzz.toml")) {
-        Ok(c) => c,
+    let path = Path::new("fuzz.toml");
+    let generated = Scenario { path: path.to_path_buf(), config: input.scenario.config(&input.capture.names()) };
+    let toml = generated.to_toml();
+    let scenario = match Scenario::parse(&toml, path) {
+        Ok(s) => s,
         Err(e) => panic!("a written scenario does not read back: {e}\n--- scenario ---\n{toml}"),
     };
-    assert_eq!(Scenario::to_toml(&config), toml, "the scenario changed in the TOML round trip");
+    assert_eq!(scenario.to_toml(), toml, "the scenario changed in the TOML round trip");
+    let config = scenario.config;
+    // The capture-free checks every command makes first; a setting they refuse stops here.
+    if config.validate().is_err() {
+        return;
+    }
     // Loading and preparing as `simulate` does: the scenario's position and T-pose rules.
     let options = CaptureOptions { position_channels: config.position_channels, tpose: config.tpose, ..CaptureOptions::default() };
     let capture = Capture::from_bvh(bvh, options);

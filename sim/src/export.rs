@@ -38,6 +38,12 @@ pub enum ExportError {
     /// The run and the capture do not belong together.
     #[error("the run does not match the capture: {0}")]
     Mismatch(String),
+    /// A recorded pose is not a finite number (a capture whose values no body can take).
+    #[error("the simulated motion is not finite at frame {frame}: nothing a BVH reader can read")]
+    NotFinite {
+        /// File frame number.
+        frame: usize,
+    },
 }
 
 /// Rotations closer than this to each other count as one direction (radians, squared norm).
@@ -205,6 +211,12 @@ pub fn simulated_bvh(capture: &Capture, prepared: &PreparedCapture, output: &Run
     if output.positions.is_empty() || output.poses.is_empty() {
         return Err(ExportError::NoPoses);
     }
+    let finite = |k: usize| {
+        output.positions[k].iter().all(|p| p.is_finite()) && output.poses[k].iter().all(|b| b.origin.is_finite() && b.rotation.is_finite())
+    };
+    if let Some(k) = (0..output.positions.len().min(output.poses.len())).find(|&k| !finite(k)) {
+        return Err(ExportError::NotFinite { frame: output.frames.get(k).copied().unwrap_or(k) });
+    }
     let bvh = &capture.bvh;
     let sk = &bvh.skeleton;
     let entries: Vec<usize> = sk.joint_indices().collect();
@@ -303,6 +315,17 @@ pub fn simulated_bvh(capture: &Capture, prepared: &PreparedCapture, output: &Run
             locals[e] = (translation, angles);
         }
         exported_row(&new_sk, &locals, &mut values);
+    }
+    // Poses far beyond any figure's size (the fuzz target's 10¹⁴⁶-unit captures) can leave an
+    // angle undefined: say so rather than write a `NaN` no reader parses.
+    let channels = new_sk.channel_count().max(1);
+    if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+        // Row 0 is the file's own T-pose frame 0 when it is written back.
+        let frame = match (i / channels).checked_sub(usize::from(prepend_tpose)) {
+            None => 0,
+            Some(row) => output.frames.get(row).copied().unwrap_or(capture.first_frame),
+        };
+        return Err(ExportError::NotFinite { frame });
     }
     let motion = Motion::new(bvh.motion.frame_time(), new_sk.channel_count(), values).ok_or_else(|| ExportError::Mismatch("channel count".into()))?;
     Ok(Bvh { skeleton: new_sk, motion })

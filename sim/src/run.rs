@@ -1,7 +1,7 @@
 //! Whole-capture runs: velocities from the chosen ∇(n), a [`Simulation`] stepped over every
 //! frame, and what the caller asked to record.
 
-use crate::config::{BodyModel, ControllerKind, SimConfig};
+use crate::config::{BodyModel, ControllerKind, FloorFit, SimConfig};
 use crate::cuts::find_cuts;
 use crate::metrics::Metrics;
 use crate::prepared::PreparedCapture;
@@ -74,7 +74,7 @@ pub struct RunInfo {
     /// Mean physics substeps per simulated frame.
     pub mean_substeps: f64,
     /// How the floor was found: `lowest`, `stance`, or `given` (`null` with the ground off).
-    pub floor_fit: Option<&'static str>,
+    pub floor_fit: Option<FloorSource>,
     /// The floor's tilt from level, degrees (`null` with the ground off).
     pub floor_tilt_deg: Option<f64>,
     /// The floor plane's unit normal, file axes (`null` with the ground off).
@@ -85,6 +85,18 @@ pub struct RunInfo {
     pub residual: Option<bool>,
     /// `torque`: the target smoothing, seconds (`null` for the other laws).
     pub target_smoothing: Option<f64>,
+}
+
+/// Where a run's floor came from (`floor_fit` in the metrics JSON).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FloorSource {
+    /// A level floor at the capture's lowest joint position.
+    Lowest,
+    /// A plane through the feet's stance points.
+    Stance,
+    /// The `floor` setting.
+    Given,
 }
 
 /// Everything a whole-capture run produced.
@@ -270,7 +282,11 @@ fn run_info(capture: &PreparedCapture, setup: &RunSetup, sim: &Simulation) -> Ru
         frame_time: capture.frame_time,
         substeps: setup.substeps,
         mean_substeps: 0.0,
-        floor_fit: setup.ground.map(|g| if g.given { "given" } else { g.floor.fit.name() }),
+        floor_fit: setup.ground.map(|g| match (g.given, g.floor.fit) {
+            (true, _) => FloorSource::Given,
+            (false, FloorFit::Lowest) => FloorSource::Lowest,
+            (false, FloorFit::Stance) => FloorSource::Stance,
+        }),
         floor_tilt_deg: setup.ground.map(|g| g.floor.tilt_degrees(setup.space.up)),
         floor_normal: setup.ground.map(|g| g.floor.normal.to_array()),
         body_mass: sim.total_mass(),

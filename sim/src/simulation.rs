@@ -160,6 +160,12 @@ impl Simulation {
         let targets = Targets::new(rig, &setup, &plan, start, before, frame);
         let world = SkeletonWorld::new(&plan, &setup, &targets.initial_bodies(), dt as f32, controller.turns_bodies());
         let total_mass: f64 = (0..world.body_count()).map(|i| f64::from(world.mass(i))).sum();
+        // A start no body can take (a capture's values beyond f32 in simulation units) is a
+        // divergence at the first frame, not a run of non-finite numbers.
+        let starts_finite = targets
+            .initial_bodies()
+            .iter()
+            .all(|b| b.com.is_finite() && b.rotation.is_finite() && b.velocity.is_finite() && b.angular_velocity.is_finite());
         let torque = setup.torque.as_ref().map(|_| TorqueLaw::new(&plan, &setup, total_mass));
         let wrench = WrenchTracker::new(total_mass * setup.gravity, setup.figure_height, rig.joint_count(), torque.is_some());
         let plausibility = setup.ground.map(|g| {
@@ -184,7 +190,7 @@ impl Simulation {
             step_rule: StepRule::new(&setup),
             tracker: ErrorTracker::new(rig.joint_count(), setup.metres_per_unit * 1000.0),
             sq_errors: vec![0.0; rig.joint_count()],
-            diverged: None,
+            diverged: (!starts_finite).then_some(frame),
             substeps_used: 0,
             setup,
             plan,

@@ -13,9 +13,11 @@ pub struct SmoothedMotion {
     rotations: Vec<DQuat>,
 }
 
-/// Normalised Gaussian weights for offsets `-r..=r` frames, standard deviation `sigma` frames.
-fn kernel(sigma: f64) -> Vec<f64> {
-    let r = (3.0 * sigma).ceil() as usize;
+/// Normalised Gaussian weights for offsets `-r..=r` frames, standard deviation `sigma` frames,
+/// `r` three deviations but at most `max_radius` (a window wider than the capture reaches no
+/// further frame; the `simulate` fuzz target found a huge smoothing overflowing the allocation).
+fn kernel(sigma: f64, max_radius: usize) -> Vec<f64> {
+    let r = (3.0 * sigma).ceil().min(max_radius as f64) as usize;
     let w: Vec<f64> = (0..=2 * r).map(|i| (-((i as f64 - r as f64).powi(2)) / (2.0 * sigma * sigma)).exp()).collect();
     let s: f64 = w.iter().sum();
     w.iter().map(|v| v / s).collect()
@@ -28,7 +30,7 @@ impl SmoothedMotion {
         let joints = capture.joint_count();
         let frames = capture.frame_count();
         let sigma = sigma_seconds / capture.frame_time;
-        let w = kernel(sigma.max(1e-9));
+        let w = kernel(sigma.max(1e-9), frames);
         let r = w.len() / 2;
         let mut positions = Vec::with_capacity(frames * joints);
         let mut rotations = Vec::with_capacity(frames * joints);
@@ -69,9 +71,17 @@ mod tests {
 
     #[test]
     fn the_kernel_is_normalised_and_symmetric() {
-        let w = kernel(2.0);
+        let w = kernel(2.0, 100);
         assert_eq!(w.len(), 13);
         assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-12);
         assert!((w[0] - w[12]).abs() < 1e-15 && w[6] > w[5]);
+    }
+
+    #[test]
+    fn a_smoothing_wider_than_the_capture_reaches_only_its_frames() {
+        // A day of smoothing at 120 fps: three deviations would be 3·10⁷ frames each side.
+        let w = kernel(86_400.0 * 120.0, 8);
+        assert_eq!(w.len(), 17);
+        assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-12);
     }
 }

@@ -1,22 +1,16 @@
-//! Cut detection on the shared captures: the two files with jumps (`salsa_10_daz` jumps a limb
-//! at frame 357, `05_06_leeds_reexport` has a run of re-export glitches) are found, and no
-//! clean capture is (every other CMU file and every file of `other/`). A false cut would reset a run's bodies in the middle of real motion; a
-//! missed one lets a run diverge or open its joints on a jump no body can follow.
+//! Cuts on the shared captures: the two files with jumps (`salsa_10_daz` jumps a limb at frame
+//! 357, `05_06_leeds_reexport` has a run of re-export glitches) are found, no clean capture's
+//! frame is (every other CMU file and every file of `other/`), and runs go through the cuts. A
+//! false cut would reset a run's bodies in the middle of real motion; a missed one lets a run
+//! diverge or open its joints on a jump no body can follow.
+
+mod common;
+use common::shared;
 
 use mocapsim_bvh::{Capture, CaptureOptions};
 use mocapsim_sim::PreparedCapture;
 use mocapsim_sim::cuts::find_cuts;
 use std::path::PathBuf;
-
-fn shared(dir: &str) -> Option<PathBuf> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/bvh").join(dir);
-    if path.is_dir() {
-        return Some(path);
-    }
-    assert!(std::env::var_os("MOCAPSIM_REQUIRE_SHARED").is_none(), "{} is missing", path.display());
-    eprintln!("skipping: {} not found", path.display());
-    None
-}
 
 /// The cuts of `path`, in file frame numbers.
 fn cuts_of(path: &PathBuf) -> Vec<usize> {

@@ -5,6 +5,9 @@
 //! and an export reads the same both ways, also from rigs whose own files do not (a Blender-style
 //! rig with delta root channels, a MotionBuilder rig with an absolute root over a non-zero OFFSET).
 
+mod common;
+use common::shared;
+
 use glam::DVec3;
 use mocapsim_bvh::{Bvh, Capture, CaptureOptions, Kinematics, PositionChannels, TPosePolicy};
 use mocapsim_sim::export::simulated_bvh;
@@ -54,18 +57,6 @@ fn exported_motion_reproduces_the_simulated_positions() {
             assert!(mm < 1.0, "{model:?}: {mm} mm");
         }
     }
-}
-
-/// A file of the shared collection, or `None` (after saying so) when it is not beside the
-/// checkout; `MOCAPSIM_REQUIRE_SHARED=1` makes its absence a failure.
-fn shared(rel: &str) -> Option<PathBuf> {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/bvh").join(rel);
-    if p.exists() {
-        return Some(p);
-    }
-    assert!(std::env::var_os("MOCAPSIM_REQUIRE_SHARED").is_none(), "{} is missing", p.display());
-    eprintln!("skipping: {} not found", p.display());
-    None
 }
 
 /// World positions of every entry (End Sites included) at every frame of `bvh`, read with
@@ -154,5 +145,51 @@ fn exports_read_the_same_under_replace_and_add() {
         if let Some(motionbuilder) = shared("other/mass_walk.bvh") {
             assert!(export_reads_the_same_both_ways(&motionbuilder, model, None) > 10.0);
         }
+    }
+}
+
+/// A capture whose values no body can take (the `simulate` fuzz target's first find: a root
+/// at −4.6e296 units, finite in the file, beyond f32 in the simulation, exported as `NaN`
+/// channels that no reader parses): the run diverges at its first frame, and the export says
+/// why instead of writing a file.
+#[test]
+fn a_capture_beyond_what_a_body_can_take_diverges_at_once_and_exports_nothing() {
+    let row = ["-4.603603778197188e296"; 6].join(" ");
+    let text = format!(
+        "HIERARCHY\nROOT Spine\n{{\nOFFSET 7.8 -2.7 -0.5\nCHANNELS 6 Xposition Yposition Zposition Xrotation Zrotation Yrotation\n}}\n\
+         MOTION\nFrames: 3\nFrame Time: 0.008333333333333333\n{row}\n{row}\n{row}\n"
+    );
+    let capture = Capture::from_bvh(Bvh::parse(text.as_bytes(), "huge.bvh").unwrap(), CaptureOptions::default());
+    let prepared = PreparedCapture::new(&capture);
+    let out = run(&prepared, &SimConfig::default(), Record { poses: true, ..Record::default() }).unwrap();
+    assert!(out.metrics.diverged);
+    assert_eq!(out.metrics.diverged_at_frame, Some(out.frames[0]));
+    let err = simulated_bvh(&capture, &prepared, &out).unwrap_err();
+    assert!(err.to_string().contains("not finite"), "{err}");
+}
+
+/// Captures 10¹⁴⁶ units across (finite, but far beyond any figure) run, and then leave some
+/// angles undefined: the fuzz target found exports with `NaN` rotation channels. An export is
+/// now a file our parser reads, or an error that says why.
+#[test]
+fn an_export_is_readable_or_refused_never_nan() {
+    let row = ["3.87096820239183e146"; 15].join(" ");
+    let text = format!(
+        "HIERARCHY\nROOT RightFoot\n{{\nOFFSET 12.7 10.9 9.7\nCHANNELS 6 Xposition Yposition Zposition Xrotation Yrotation Zrotation\n\
+         JOINT LeftFoot\n{{\nOFFSET -12.2 -12.2 9.4\nCHANNELS 3 Zrotation Xrotation Yrotation\n}}\n\
+         JOINT Hips\n{{\nOFFSET 9.3 -0.1 5.7\nCHANNELS 6 Xposition Yposition Zposition Yrotation Xrotation Zrotation\n}}\n}}\n\
+         MOTION\nFrames: 5\nFrame Time: 0.008333333333333333\n{row}\n{row}\n{row}\n{row}\n{row}\n"
+    );
+    let capture = Capture::from_bvh(Bvh::parse(text.as_bytes(), "far.bvh").unwrap(), CaptureOptions::default());
+    let prepared = PreparedCapture::new(&capture);
+    let config = SimConfig { kvc: Some(1.46875), ground: false, ..SimConfig::default() };
+    let out = run(&prepared, &config, Record { poses: true, ..Record::default() }).unwrap();
+    match simulated_bvh(&capture, &prepared, &out) {
+        Ok(bvh) => {
+            let mut bytes = Vec::new();
+            mocapsim_bvh::write_bvh(&bvh, &mut bytes).unwrap();
+            Bvh::parse(&bytes, "exported.bvh").expect("an export our parser reads");
+        }
+        Err(e) => assert!(e.to_string().contains("not finite"), "{e}"),
     }
 }

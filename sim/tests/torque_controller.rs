@@ -167,7 +167,7 @@ fn the_floor_is_fitted_through_the_stance_feet_and_the_capture_stands_on_it() {
     // 02_01's lowest toe rises by ~5.7 cm over the walk: a tilt of about a degree.
     let tilt = out.info.floor_tilt_deg.unwrap();
     assert!((0.3..2.0).contains(&tilt), "tilt {tilt}°");
-    assert_eq!(out.info.floor_fit, Some("stance"));
+    assert_eq!(out.info.floor_fit, Some(mocapsim_sim::FloorSource::Stance));
     let p = out.metrics.plausibility.as_ref().unwrap();
     assert!(p.capture.penetration_mm < 2.0 && p.capture.float_mm < 10.0, "{p:?}");
     // The ground holds the feet: about a millimetre deep (measured 1.1 mm; 7 mm with Rapier's

@@ -9,7 +9,7 @@ use super::sim_args::SimArgs;
 use mocapsim::output::{Overwrite, write_bytes, write_file};
 use mocapsim::plot::{LinePlot, Series};
 use mocapsim::sim::export::simulated_bvh;
-use mocapsim::sim::{ControllerKind, MetricsDoc, PreparedCapture, Record, RunOutput, SimConfig, SimulatedRun};
+use mocapsim::sim::{ControllerKind, FloorSource, MetricsDoc, PreparedCapture, Record, RunOutput, SimConfig, SimulatedRun};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -80,9 +80,9 @@ fn print_table(out: &RunOutput, file: &Path) {
     let ground = match (i.floor, i.ground_plane, i.floor_fit) {
         (Some(f), Some(g), Some(fit)) => {
             let how = match fit {
-                "stance" => "fitted through the feet's stance points",
-                "given" => "as given",
-                _ => "lowest joint",
+                FloorSource::Stance => "fitted through the feet's stance points",
+                FloorSource::Given => "as given",
+                FloorSource::Lowest => "lowest joint",
             };
             format!(
                 "floor at {} = {:.4} units under the start ({how}, tilt {:.2}°), ground plane {:.4} units",
