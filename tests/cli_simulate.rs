@@ -22,7 +22,7 @@ fn metrics_json_has_the_documented_keys_and_meets_the_targets() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v = json(&m);
-    for key in ["mean_sq_err", "var", "mpjpe_mm", "max_joint_gap_mm", "diverged", "diverged_at_frame", "frames", "wall_seconds", "joints"] {
+    for key in ["mean_sq_err", "var", "mpjpe_mm", "max_joint_gap_mm", "diverged", "diverged_at_frame", "cuts", "frames", "wall_seconds", "joints"] {
         assert!(v.get(key).is_some(), "missing {key}");
     }
     // The targets of the default run (docs/results.md, section 1); 12_01 measures 4.6e-6
@@ -31,6 +31,7 @@ fn metrics_json_has_the_documented_keys_and_meets_the_targets() {
     assert!(v["max_joint_gap_mm"].as_f64().unwrap() <= 1.0);
     assert_eq!(v["diverged"], false);
     assert!(v["diverged_at_frame"].is_null());
+    assert_eq!(v["cuts"], serde_json::json!([]), "a clean capture has no cuts");
     assert_eq!(v["frames"], 522);
     assert_eq!(v["joints"].as_array().unwrap().len(), 31);
     assert!(v["joints"][0].get("name").is_some() && v["joints"][0].get("mean_sq_err").is_some() && v["joints"][0].get("var").is_some());
@@ -139,4 +140,24 @@ fn a_diverged_run_says_so_and_exits_3() {
     let v = json(&m);
     assert_eq!(v["diverged"], true);
     assert!(v["diverged_at_frame"].as_u64().is_some());
+}
+
+/// A capture with cuts (salsa_10_daz: a limb thrown away at frame 357, where the defaults
+/// diverged before runs knew cuts) simulates: each cut is named in a warning on stderr, listed
+/// in the JSON and the table, and the run neither diverges nor opens its joints.
+#[test]
+fn a_capture_with_cuts_simulates_and_names_them() {
+    let Some(salsa) = shared("cmu/variants/salsa_10_daz.bvh") else { return };
+    let o = mocapsim(["simulate", salsa.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let cuts: Vec<u64> = v["cuts"].as_array().unwrap().iter().map(|c| c.as_u64().unwrap()).collect();
+    assert!(cuts.contains(&357), "{cuts:?}");
+    for c in &cuts {
+        assert!(stderr(&o).contains(&format!("warning: {}: frame {c} is a cut", salsa.display())), "{}", stderr(&o));
+    }
+    assert_eq!(v["diverged"], false);
+    assert!(v["max_joint_gap_mm"].as_f64().unwrap() <= 1.0);
+    let table = mocapsim(["simulate", salsa.to_str().unwrap()]);
+    assert!(stdout(&table).contains("cuts                    frames 258, 318, 357"), "{}", stdout(&table));
 }
