@@ -23,6 +23,34 @@ fn info_reports_the_cmu_t_pose_units_and_hierarchy() {
     assert!(text.contains("T-pose:      frame 0 detected, dropped") && text.contains("CMU units"), "{text}");
 }
 
+/// `info` lists the bodies and links a default `simulate` builds, and which joints share a
+/// body (CMU's zero-length bones: the hips carry both hip joints and the lower back), the
+/// same plan `simulate` reports.
+#[test]
+fn info_lists_the_bodies_which_joints_share_one_and_the_links() {
+    let file = fixture("02_01.bvh");
+    let o = mocapsim(["info", file.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let plan = &v["plan"];
+    let bodies = plan["bodies"].as_array().unwrap();
+    let links = plan["links"].as_array().unwrap();
+    let run = mocapsim(["simulate", file.to_str().unwrap(), "--frames", "1:3", "--json"]);
+    let run: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(bodies.len() as u64, run["run"]["bodies"].as_u64().unwrap());
+    assert_eq!(links.len() as u64, run["run"]["links"].as_u64().unwrap());
+    let hips = bodies.iter().find(|b| b["joint"] == "Hips").unwrap();
+    assert_eq!(hips["shape"], "sphere");
+    assert_eq!(hips["joints"], serde_json::json!(["Hips", "LHipJoint", "RHipJoint", "LowerBack"]));
+    // Every joint's simulated position is on exactly one body.
+    let carried: Vec<&str> = bodies.iter().flat_map(|b| b["joints"].as_array().unwrap()).map(|j| j.as_str().unwrap()).collect();
+    assert_eq!(carried.len() as u64, v["joint_count"].as_u64().unwrap());
+    let thigh = links.iter().find(|l| l["child"] == "LeftUpLeg").unwrap();
+    assert_eq!((thigh["joint"].as_str(), thigh["parent"].as_str(), thigh["kind"].as_str()), (Some("LHipJoint"), Some("Hips"), Some("spherical")));
+    let text = stdout(&mocapsim(["info", file.to_str().unwrap()]));
+    assert!(text.contains("the body of Hips also carries LHipJoint, RHipJoint, LowerBack"), "{text}");
+}
+
 #[test]
 fn positions_csv_layout_and_t_pose_choice() {
     let o = mocapsim(["positions", fixture("141_02.bvh").to_str().unwrap()]);

@@ -5,7 +5,7 @@ use super::capture_args::CaptureArgs;
 use super::numbers::exact;
 use mocapsim::bvh::{Capture, JointKind, PositionChannels, TPoseCheck, UnitGuess, UpAxis};
 use mocapsim::sim::floor::fit_floor;
-use mocapsim::sim::{FloorFit, FloorPlane, PreparedCapture};
+use mocapsim::sim::{BodyPlan, BodyShape, FloorFit, FloorPlane, PreparedCapture, RunSetup, SimConfig};
 use serde::Serialize;
 
 /// Arguments of `mocapsim info`.
@@ -59,6 +59,75 @@ struct FloorsInfo {
     stance: FloorInfo,
 }
 
+/// One rigid body of the run `simulate` builds with the defaults.
+#[derive(Debug, Serialize)]
+struct BodyInfo {
+    /// The joint it is the body of.
+    joint: String,
+    /// The joint its capsule starts from (`null` for a sphere).
+    from: Option<String>,
+    /// `capsule` or `sphere`.
+    shape: &'static str,
+    /// Its mass (kg with the defaults: 1 per body).
+    mass: f64,
+    /// The joints whose simulated position is a point of this body: its own, and the joints at
+    /// the end of zero-length bones that share it.
+    joints: Vec<String>,
+}
+
+/// One link between two bodies.
+#[derive(Debug, Serialize)]
+struct LinkInfo {
+    /// The joint where the two bodies meet.
+    joint: String,
+    /// The body (by its joint) carrying the joint's point.
+    parent: String,
+    /// The body (by its joint) whose capsule starts there.
+    child: String,
+    /// `spherical`, or `fixed` for a locked joint.
+    kind: &'static str,
+}
+
+/// The bodies and links of a default run (constrained model, `pd`), as `simulate` builds them.
+#[derive(Debug, Serialize)]
+struct BodiesInfo {
+    bodies: Vec<BodyInfo>,
+    links: Vec<LinkInfo>,
+}
+
+/// The default run's body plan, or `None` when the capture cannot be simulated (one frame).
+fn bodies(prepared: &PreparedCapture) -> Option<BodiesInfo> {
+    let setup = RunSetup::new(&SimConfig::default(), prepared).ok()?;
+    let plan = BodyPlan::new(prepared, &setup).ok()?;
+    let name = |j: usize| prepared.names[j].clone();
+    let bodies = plan
+        .bodies
+        .iter()
+        .enumerate()
+        .map(|(b, spec)| BodyInfo {
+            joint: name(spec.joint),
+            from: spec.base.map(name),
+            shape: match spec.shape {
+                BodyShape::Capsule { .. } => "capsule",
+                BodyShape::Sphere { .. } => "sphere",
+            },
+            mass: spec.mass(),
+            joints: plan.reference.iter().enumerate().filter(|(_, r)| r.body == b).map(|(j, _)| name(j)).collect(),
+        })
+        .collect();
+    let links = plan
+        .links
+        .iter()
+        .map(|l| LinkInfo {
+            joint: name(l.joint),
+            parent: name(plan.bodies[l.parent].joint),
+            child: name(plan.bodies[l.child].joint),
+            kind: if l.fixed { "fixed" } else { "spherical" },
+        })
+        .collect();
+    Some(BodiesInfo { bodies, links })
+}
+
 /// The whole `info --json` document.
 #[derive(Debug, Serialize)]
 struct InfoReport {
@@ -77,16 +146,17 @@ struct InfoReport {
     height_m: f64,
     position_channels: &'static str,
     floor: FloorsInfo,
+    /// What a default `simulate` builds (`null` when the capture cannot be simulated).
+    plan: Option<BodiesInfo>,
     joints: Vec<JointInfo>,
 }
 
 /// The floors fitted to the capture's motion frames, in the guessed up axis and units.
-fn floors(capture: &Capture, up: UpAxis, metres_per_unit: f64) -> FloorsInfo {
-    let prepared = PreparedCapture::new(capture);
+fn floors(prepared: &PreparedCapture, up: UpAxis, metres_per_unit: f64) -> FloorsInfo {
     let frames = 0..prepared.frame_count();
     let start = prepared.positions(0).first().copied().unwrap_or_default();
     let fit = |f: FloorFit| {
-        let plane = fit_floor(&prepared, up, frames.clone(), metres_per_unit, f);
+        let plane = fit_floor(prepared, up, frames.clone(), metres_per_unit, f);
         FloorInfo { tilt_deg: plane.tilt_degrees(up), height_at_start: plane.height_under(start, up), plane }
     };
     FloorsInfo { lowest: fit(FloorFit::Lowest), stance: fit(FloorFit::Stance) }
@@ -98,7 +168,9 @@ fn report(capture: &Capture, file: String) -> InfoReport {
     let kin = capture.kinematics();
     let up = capture.guess_up_axis();
     let units = capture.guess_units(up);
-    let floor = floors(capture, up, units.metres_per_unit);
+    let prepared = PreparedCapture::new(capture);
+    let floor = floors(&prepared, up, units.metres_per_unit);
+    let plan = bodies(&prepared);
     let joints = (0..sk.len())
         .map(|i| {
             let j = sk.joint(i);
@@ -133,6 +205,7 @@ fn report(capture: &Capture, file: String) -> InfoReport {
         units,
         position_channels: capture.options.position_channels.name(),
         floor,
+        plan,
         joints,
     }
 }
@@ -176,6 +249,16 @@ fn print_text(r: &InfoReport) {
             "floor {name}: at {} = {:.4} units under the start, tilt {:.2}° ({how}; --floor-fit {name})",
             r.up_axis, f.height_at_start, f.tilt_deg
         );
+    }
+    if let Some(p) = &r.plan {
+        let fixed = p.links.iter().filter(|l| l.kind == "fixed").count();
+        println!("bodies:      {} rigid bodies, {} links ({fixed} fixed), as a default simulate builds them", p.bodies.len(), p.links.len());
+        for b in &p.bodies {
+            let others: Vec<&str> = b.joints.iter().filter(|j| **j != b.joint).map(String::as_str).collect();
+            if !others.is_empty() {
+                println!("  the body of {} also carries {} (zero-length bones)", b.joint, others.join(", "));
+            }
+        }
     }
     println!("joints:");
     for j in &r.joints {
