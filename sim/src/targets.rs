@@ -144,34 +144,23 @@ impl Targets {
                 _ => (Vec3::ZERO, Quat::IDENTITY),
             })
             .collect();
-        let scaled = scales_turning(setup).then(|| {
-            let mut motion = ScaledMotion::new(rig.parent.clone());
-            if let Some(r) = start.rotations {
-                motion.advance(start.positions, r, &vec![1.0; rig.joint_count()]);
-            }
-            ScaledPose { motion, parent: rig.parent.clone() }
-        });
-        let dt = rig.frame_time;
-        let mut window = TargetWindow::new(plan.bodies.len());
-        let targeting = Targeting { setup, plan, aim: &aim, dt, scale_velocities: scaled.is_none() };
-        let [prev, current, _] = &mut window.frames;
-        targeting.fill(&start, None, frame, current);
-        match before {
-            Some(b) => targeting.fill(&b, None, frame.saturating_sub(1), prev),
-            None => {
-                // Extrapolate one frame back at the starting velocity, without turning.
-                for (p, c) in prev.iter_mut().zip(current.iter()) {
-                    *p = BodyTarget { com: c.com - c.velocity * dt as f32, ..*c };
-                }
-            }
-        }
-        Targets { window, aim, scaled, dt }
+        let scaled = scales_turning(setup).then(|| ScaledPose { motion: ScaledMotion::new(rig.parent.clone()), parent: rig.parent.clone() });
+        let mut targets = Targets { window: TargetWindow::new(plan.bodies.len()), aim, scaled, dt: rig.frame_time };
+        targets.start_at(setup, plan, start, before, frame);
+        targets
     }
 
     /// Starts the targets again at the pose `start` (file frame `frame`), as [`Targets::new`]
     /// does without a frame before: after a cut, nothing from before it carries over (the
     /// scaled pose restarts from the capture's).
     pub(crate) fn restart(&mut self, setup: &RunSetup, plan: &BodyPlan, start: JointFrame<'_>, frame: usize) {
+        self.start_at(setup, plan, start, None, frame);
+    }
+
+    /// Puts the window on the pose `start` (file frame `frame`) and the scaled pose, if it
+    /// runs, on the capture's; frame f−1 is `before`, or without it extrapolated back at the
+    /// starting velocity, without turning.
+    fn start_at(&mut self, setup: &RunSetup, plan: &BodyPlan, start: JointFrame<'_>, before: Option<JointFrame<'_>>, frame: usize) {
         if let Some(ScaledPose { motion, parent }) = &mut self.scaled {
             *motion = ScaledMotion::new(parent.clone());
             if let Some(r) = start.rotations {
@@ -182,8 +171,13 @@ impl Targets {
         let targeting = Targeting { setup, plan, aim: &self.aim, dt, scale_velocities: self.scaled.is_none() };
         let [prev, current, _] = &mut self.window.frames;
         targeting.fill(&start, None, frame, current);
-        for (p, c) in prev.iter_mut().zip(current.iter()) {
-            *p = BodyTarget { com: c.com - c.velocity * dt as f32, ..*c };
+        match before {
+            Some(b) => targeting.fill(&b, None, frame.saturating_sub(1), prev),
+            None => {
+                for (p, c) in prev.iter_mut().zip(current.iter()) {
+                    *p = BodyTarget { com: c.com - c.velocity * dt as f32, ..*c };
+                }
+            }
         }
     }
 
