@@ -7,8 +7,15 @@
 //!   the parent joint `a` to the joint `b`. The capsule's frame is `a`'s frame (so its target
 //!   orientation is `a`'s world rotation) and its origin is the bone's midpoint. The body of
 //!   joint `b` is that capsule; `b`'s reference point is the capsule's end at `b`.
-//! - `constrained` adds a link at every joint `a` between the body carrying `a`'s point and each
-//!   capsule starting there: spherical, or fixed when `a` is locked or has no rotation channels
+//! - **Bones that leave one joint share one body.** When joint `a` has several child bones of
+//!   non-zero length (a chest with its neck and both collars, a hand with five fingers), one
+//!   BVH rotation turns them all, so they are one rigid body: a compound whose first bone is
+//!   its capsule (the body's frame, as above) and whose other bones are [`Branch`]es, capsules
+//!   from `a`'s point to their own joints. Each of those joints' reference points is its
+//!   bone's end on the compound. CMU rigs branch only through zero-length bones, so they have
+//!   no compound bodies: each bone there is its own body.
+//! - `constrained` adds a link at every joint `a` between the body carrying `a`'s point and the
+//!   body starting there: spherical, or fixed when `a` is locked or has no rotation channels
 //!   (the capture says it never rotates).
 //!
 //! **Zero-length bones** (a joint sitting on its parent, like CMU's LHipJoint, LowerBack or
@@ -55,6 +62,26 @@ pub enum BodyShape {
     },
 }
 
+/// A further bone of a compound body: a capsule from the body's base joint to `joint`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Branch {
+    /// The joint at the bone's end.
+    pub joint: usize,
+    /// That joint's point in the body frame (the bone starts at the base point, `-half`).
+    pub end: Vec3,
+    /// Mass of the bone's capsule.
+    pub mass: f64,
+    /// Point masses added at `end` by zero-length joints living on it.
+    pub extra_mass: f64,
+}
+
+impl Branch {
+    /// The bone's total mass (capsule and point masses).
+    pub fn total_mass(&self) -> f64 {
+        self.mass + self.extra_mass
+    }
+}
+
 /// One rigid body.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BodySpec {
@@ -66,6 +93,8 @@ pub struct BodySpec {
     pub shape: BodyShape,
     /// Mass of the shape itself.
     pub shape_mass: f64,
+    /// The other bones leaving `base` (a compound body; empty for most bodies).
+    pub branches: Vec<Branch>,
     /// Point masses added at the body's joint end by zero-length joints living on it.
     pub extra_mass: f64,
     /// Whether the controller drives it.
@@ -85,23 +114,59 @@ pub struct BodySpec {
 impl BodySpec {
     /// Total mass.
     pub fn mass(&self) -> f64 {
-        self.shape_mass + self.extra_mass
+        self.shape_mass + self.extra_mass + self.branches.iter().map(Branch::total_mass).sum::<f64>()
     }
 
-    /// Weight of the joint end in the centre of mass: COM = (1 − w)·P(base) + w·P(joint).
+    /// Weight of the joint end in the centre of mass: COM = w_base·P(base) + w·P(joint) +
+    /// Σ w_branch·P(branch joint) (see [`BodySpec::base_weight`], [`BodySpec::branch_weight`]).
     pub fn tip_weight(&self) -> f64 {
         match self.shape {
-            BodyShape::Sphere { .. } => 1.0,
+            // A sphere's mass (and its point masses) sit at its centre, the body's joint.
+            BodyShape::Sphere { .. } => (self.shape_mass + self.extra_mass) / self.mass(),
             BodyShape::Capsule { .. } => (0.5 * self.shape_mass + self.extra_mass) / self.mass(),
         }
     }
 
+    /// Weight of a branch's end joint in the centre of mass.
+    pub fn branch_weight(&self, branch: &Branch) -> f64 {
+        (0.5 * branch.mass + branch.extra_mass) / self.mass()
+    }
+
+    /// Weight of the base joint in the centre of mass (what the ends leave).
+    pub fn base_weight(&self) -> f64 {
+        1.0 - self.tip_weight() - self.branches.iter().map(|br| self.branch_weight(br)).sum::<f64>()
+    }
+
     /// The centre of mass in the body frame.
     pub fn local_com(&self) -> Vec3 {
+        // Relative to the base point, each branch adds its end's weight.
+        let (own, base) = match self.shape {
+            BodyShape::Sphere { .. } => (Vec3::ZERO, Vec3::ZERO),
+            BodyShape::Capsule { half, .. } => (half * (2.0 * self.tip_weight() - 1.0) as f32, -half),
+        };
+        self.branches.iter().fold(own, |c, br| c + (br.end - base) * self.branch_weight(br) as f32)
+    }
+
+    /// Where the body's bones start in its frame: a capsule's base end, a sphere's centre (a
+    /// root whose bones are branches of its body).
+    pub fn base_point(&self) -> Vec3 {
         match self.shape {
             BodyShape::Sphere { .. } => Vec3::ZERO,
-            BodyShape::Capsule { half, .. } => half * (2.0 * self.tip_weight() - 1.0) as f32,
+            BodyShape::Capsule { half, .. } => -half,
         }
+    }
+
+    /// Whether the controller tracks the body's orientation: a capsule's, or any body carrying
+    /// bones (a sphere's alone is not defined).
+    pub fn tracks_orientation(&self) -> bool {
+        matches!(self.shape, BodyShape::Capsule { .. }) || !self.branches.is_empty()
+    }
+
+    /// Every joint whose point the body carries at a bone's end: a capsule's own, then its
+    /// branches'.
+    pub fn bone_ends(&self) -> impl Iterator<Item = (usize, Vec3)> + '_ {
+        let own = matches!(self.shape, BodyShape::Capsule { .. }).then_some((self.joint, self.joint_point()));
+        own.into_iter().chain(self.branches.iter().map(|br| (br.joint, br.end)))
     }
 
     /// The point of the body's joint in the body frame.
@@ -164,6 +229,9 @@ impl BodyPlan {
         let mut bodies: Vec<BodySpec> = Vec::new();
         let mut body_of_joint = vec![None; n];
         let mut reference = Vec::with_capacity(n);
+        // The body whose bones start at each joint (skeleton models): a further bone leaving
+        // the same joint joins it as a branch.
+        let mut started_at: Vec<Option<usize>> = vec![None; n];
         // Parents precede children, so a joint's parent point is known when it is reached.
         #[expect(clippy::needless_range_loop, reason = "`j` indexes the capture's joint tables and the plan's together")]
         for j in 0..n {
@@ -186,8 +254,9 @@ impl BodyPlan {
                     return Err(no_body("scale"));
                 }
                 if let Some(m) = mass {
-                    bodies[host.body].extra_mass += m;
+                    add_point_mass(&mut bodies[host.body], host.local, m);
                 }
+                // Placed once every body exists (see `place_zero_length_joints`).
                 reference.push(host);
                 continue;
             }
@@ -196,6 +265,13 @@ impl BodyPlan {
                 BodyModel::Skeleton | BodyModel::Constrained if capture.floating[j] => None,
                 BodyModel::Skeleton | BodyModel::Constrained => capture.parent[j],
             };
+            if let Some((a, body)) = base.and_then(|a| Some((a, started_at[a]?))) {
+                let end = join_as_branch(&mut bodies[body], capture, setup, j)?;
+                bodies[body].ground_contact |= needs_ground(capture, setup, a, j);
+                body_of_joint[j] = Some(body);
+                reference.push(RefPoint { body, local: end });
+                continue;
+            }
             let shape = match base {
                 None => BodyShape::Sphere { radius },
                 Some(_) => BodyShape::Capsule { half: (capture.bone_offset[j] * scale * 0.5).as_vec3(), radius },
@@ -210,12 +286,20 @@ impl BodyPlan {
                 base,
                 shape,
                 shape_mass: mass.unwrap_or(DEFAULT_SEGMENT_MASS),
+                branches: Vec::new(),
                 extra_mass: 0.0,
                 controlled: setup.joints[j].controlled,
                 ground_contact,
                 inertia_radius,
                 heel: None,
             };
+            // The bones leaving this body's point join it: a capsule's base (its siblings), or in
+            // the skeleton models a sphere's own joint (a root or floating joint and its bones).
+            match (base, setup.model) {
+                (Some(a), _) => started_at[a] = Some(bodies.len()),
+                (None, BodyModel::Skeleton | BodyModel::Constrained) => started_at[j] = Some(bodies.len()),
+                (None, BodyModel::Independent) => {}
+            }
             body_of_joint[j] = Some(bodies.len());
             reference.push(RefPoint { body: bodies.len(), local: spec.joint_point() });
             bodies.push(spec);
@@ -238,6 +322,8 @@ impl BodyPlan {
         } else {
             Vec::new()
         };
+        // After the links, which join a zero-length joint's bones at its parent's point.
+        place_zero_length_joints(&mut reference, &bodies, &started_at, capture, scale, merged);
         if let Some(torque) = &setup.torque {
             anthropometric_masses(&mut bodies, capture, setup, torque.body_mass);
             for b in bodies.iter_mut() {
@@ -253,27 +339,98 @@ impl BodyPlan {
     }
 }
 
+/// Adds joint `j`'s bone to `body`, the body of the bones leaving `j`'s parent (a compound), and
+/// gives the point of `j` in the body frame. Fails when `j` is named apart from the body's own
+/// joint (the bones turn together, so they cannot be left limp or scaled one by one).
+fn join_as_branch(body: &mut BodySpec, capture: &PreparedCapture, setup: &RunSetup, j: usize) -> Result<Vec3, ConfigError> {
+    let from = body.base.unwrap_or(body.joint);
+    let (own, from_name) = (&capture.names[body.joint], &capture.names[from]);
+    let shared = |key: &str, advice: &str| ConfigError::Invalid {
+        key: key.to_string(),
+        message: format!(
+            "joint `{}` has no body of its own: its bone leaves `{from_name}`, which turns all its bones together, so it is part of the body of `{own}`; {advice}",
+            capture.names[j]
+        ),
+    };
+    if setup.joints[j].controlled != body.controlled {
+        let mut all: Vec<&str> = body.bone_ends().map(|(k, _)| capture.names[k].as_str()).collect();
+        if body.base.is_none() {
+            all.insert(0, own);
+        }
+        all.push(&capture.names[j]);
+        return Err(shared("uncontrolled", &format!("name all of {} or none", all.iter().map(|n| format!("`{n}`")).collect::<Vec<_>>().join(", "))));
+    }
+    if setup.scales.iter().any(|s| s.joint == j) {
+        return Err(shared("scale", &format!("name `{own}` instead")));
+    }
+    let end = body.base_point() + (capture.bone_offset[j] * setup.space.scale).as_vec3();
+    body.branches.push(Branch { joint: j, end, mass: setup.joints[j].mass.unwrap_or(DEFAULT_SEGMENT_MASS), extra_mass: 0.0 });
+    Ok(end)
+}
+
+/// Puts the reference point of each zero-length joint with a (short) offset of its own on the
+/// body its parent turns, the body of the bones leaving the parent, at that offset from the
+/// parent's point: where its parent's rotation puts it, as in the capture and in an export
+/// (mass_walk's `Spine_RIGMESH` sits 1.8 mm from its hips). A joint exactly on its parent, or
+/// whose parent starts no body, keeps its parent's point (CMU's zero-length bones). Only the
+/// measured point moves: links and point masses stay at the parent's point. Parents come
+/// first, so a chain of such joints is placed in order.
+fn place_zero_length_joints(
+    reference: &mut [RefPoint],
+    bodies: &[BodySpec],
+    started_at: &[Option<usize>],
+    capture: &PreparedCapture,
+    scale: f64,
+    merged: impl Fn(usize) -> bool,
+) {
+    for j in (0..reference.len()).filter(|&j| merged(j)) {
+        let parent = capture.parent[j].expect("merged joints have a parent");
+        let offset = capture.bone_offset[j];
+        reference[j] = match started_at[parent] {
+            Some(body) if offset != glam::DVec3::ZERO => RefPoint { body, local: bodies[body].base_point() + (offset * scale).as_vec3() },
+            _ => reference[parent],
+        };
+    }
+}
+
+/// Adds a point mass at `at` (a bone end in `body`'s frame): to the branch ending there, or
+/// to the body's own joint end.
+fn add_point_mass(body: &mut BodySpec, at: Vec3, mass: f64) {
+    match body.branches.iter_mut().find(|br| br.end == at) {
+        Some(branch) => branch.extra_mass += mass,
+        None => body.extra_mass += mass,
+    }
+}
+
 /// Gives every body whose mass the configuration leaves open its de Leva share of
 /// `body_mass` (see [`crate::anthropometry`]); a mass given in `[masses]` replaces its body's
 /// share (so it adds to or takes from the figure), and point masses of zero-length joints add.
 fn anthropometric_masses(bodies: &mut [BodySpec], capture: &PreparedCapture, setup: &RunSetup, body_mass: f64) {
-    let classes: Vec<(Segment, f64)> = bodies
-        .iter()
-        .map(|b| {
-            let named = b.base.unwrap_or(b.joint);
-            let length = match b.shape {
-                BodyShape::Capsule { half, .. } => 2.0 * f64::from(half.length()),
-                // A root sphere stands for the pelvis: it takes a trunk share of its size.
-                BodyShape::Sphere { .. } => 2.0 * f64::from(b.inertia_radius),
-            };
-            (Segment::of_joint(&capture.names[named]), length)
-        })
-        .collect();
-    let shares = segment_masses(&classes, body_mass);
+    // One share per bone: a compound's bones each take the share they would alone.
+    let mut classes: Vec<(Segment, f64)> = Vec::new();
+    for b in bodies.iter() {
+        let segment = Segment::of_joint(&capture.names[b.base.unwrap_or(b.joint)]);
+        let own = match b.shape {
+            BodyShape::Capsule { half, .. } => 2.0 * f64::from(half.length()),
+            // A root sphere stands for the pelvis: it takes a trunk share of its size.
+            BodyShape::Sphere { .. } => 2.0 * f64::from(b.inertia_radius),
+        };
+        classes.push((segment, own));
+        classes.extend(b.branches.iter().map(|br| (segment, f64::from((br.end - b.base_point()).length()))));
+    }
+    let mut shares = segment_masses(&classes, body_mass).into_iter();
     let floor = MIN_BODY_MASS_FRACTION * body_mass;
-    for (b, m) in bodies.iter_mut().zip(shares) {
+    let mut share = || shares.next().expect("a share per bone").max(floor);
+    for b in bodies.iter_mut() {
+        let own = share();
         if setup.joints[b.joint].mass.is_none() {
-            b.shape_mass = m.max(floor);
+            b.shape_mass = own;
+        }
+        for br in b.branches.iter_mut() {
+            let own = share();
+            if setup.joints[br.joint].mass.is_none() {
+                br.mass = own;
+            }
         }
     }
 }

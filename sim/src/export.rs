@@ -20,9 +20,15 @@
 //! Rotations go back into each joint's own channel order, unwrapped by whole turns towards the
 //! capture's own values so curves stay continuous in an editor.
 //!
+//! Under the independent model the joints are free spheres, which no rigid rig reproduces
+//! exactly (they drift along their bones; one rotation cannot fit several children that move
+//! apart). A joint that the rotations leave farther than [`STRETCH_TOLERANCE_M`] from its sphere
+//! is written as moving (zero OFFSET, translation channels), until every joint is within it.
+//!
 //! When the run starts right after a dropped T-pose frame, that frame is kept as frame 0, so
 //! the exported file numbers its frames like the original.
 
+use crate::config::BodyModel;
 use crate::prepared::PreparedCapture;
 use crate::run::RunOutput;
 use glam::{DMat3, DQuat, DVec3, EulerRot};
@@ -217,18 +223,16 @@ pub fn simulated_bvh(capture: &Capture, prepared: &PreparedCapture, output: &Run
     if let Some(k) = (0..output.positions.len().min(output.poses.len())).find(|&k| !finite(k)) {
         return Err(ExportError::NotFinite { frame: output.frames.get(k).copied().unwrap_or(k) });
     }
-    let bvh = &capture.bvh;
-    let sk = &bvh.skeleton;
+    let sk = &capture.bvh.skeleton;
     let entries: Vec<usize> = sk.joint_indices().collect();
     if entries.len() != prepared.joint_count() || output.positions[0].len() != entries.len() {
         return Err(ExportError::Mismatch(format!("{} joints in the capture, {} in the run", entries.len(), output.positions[0].len())));
     }
-    let kin = capture.kinematics();
     let mut joint_of_entry: Vec<Option<usize>> = vec![None; sk.len()];
     for (j, &e) in entries.iter().enumerate() {
         joint_of_entry[e] = Some(j);
     }
-    let rules: Vec<Option<Translation>> = joint_of_entry
+    let mut rules: Vec<Option<Translation>> = joint_of_entry
         .iter()
         .enumerate()
         .map(|(e, j)| {
@@ -243,17 +247,50 @@ pub fn simulated_bvh(capture: &Capture, prepared: &PreparedCapture, output: &Run
             })
         })
         .collect();
-    let new_sk = exported_skeleton(sk, &rules)?;
+    let tolerance = STRETCH_TOLERANCE_M / output.info.metres_per_unit;
+    loop {
+        let (bvh, off) = exported_motion(capture, prepared, output, &joint_of_entry, &rules)?;
+        // The independent model's joints are free points: those it moves off their bones
+        // get translation channels, until every joint is where the run has it.
+        let stretched: Vec<usize> = (0..sk.len()).filter(|&e| matches!(rules[e], Some(Translation::Fixed(_))) && off[e] > tolerance).collect();
+        if output.info.model != BodyModel::Independent || stretched.is_empty() {
+            return Ok(bvh);
+        }
+        for e in stretched {
+            rules[e] = Some(Translation::Moving);
+        }
+    }
+}
+
+/// Under the independent model, a joint the export's rotations place farther than this from
+/// where the run has it (metres: its sphere left the bone's length, or a rotation could not
+/// fit all of a joint's children) is written with translation channels instead.
+pub const STRETCH_TOLERANCE_M: f64 = 5e-4;
+
+/// The export under `rules`, and how far each joint entry of the written file lands from
+/// the run's position for it at worst (file units; zero for End Sites).
+fn exported_motion(
+    capture: &Capture,
+    prepared: &PreparedCapture,
+    output: &RunOutput,
+    joint_of_entry: &[Option<usize>],
+    rules: &[Option<Translation>],
+) -> Result<(Bvh, Vec<f64>), ExportError> {
+    let bvh = &capture.bvh;
+    let sk = &bvh.skeleton;
+    let kin = capture.kinematics();
+    let joints = prepared.joint_count();
+    let new_sk = exported_skeleton(sk, rules)?;
     // Bodies that start at each joint (their orientations are its rotation's prior), and the
     // child joints whose bones its rotation must aim (not zero-length, not floating).
-    let mut based: Vec<Vec<usize>> = vec![Vec::new(); entries.len()];
+    let mut based: Vec<Vec<usize>> = vec![Vec::new(); joints];
     for (b, pose) in output.poses[0].iter().enumerate() {
         if let Some(base) = pose.base {
             based[base].push(b);
         }
     }
-    let mut aimed: Vec<Vec<usize>> = vec![Vec::new(); entries.len()];
-    for c in 0..entries.len() {
+    let mut aimed: Vec<Vec<usize>> = vec![Vec::new(); joints];
+    for c in 0..joints {
         if let Some(p) = prepared.parent[c].filter(|_| !prepared.floating[c] && prepared.bone_offset[c].length_squared() > 0.0) {
             aimed[p].push(c);
         }
@@ -274,6 +311,7 @@ pub fn simulated_bvh(capture: &Capture, prepared: &PreparedCapture, output: &Run
     }
     let mut world_rot = vec![DQuat::IDENTITY; sk.len()];
     let mut world_pos = vec![DVec3::ZERO; sk.len()];
+    let mut off = vec![0.0f64; sk.len()];
     for (k, &frame) in output.frames.iter().enumerate() {
         let original = bvh.motion.frame(frame);
         let sim_pos = &output.positions[k];
@@ -312,6 +350,7 @@ pub fn simulated_bvh(capture: &Capture, prepared: &PreparedCapture, output: &Run
             let written = angles.iter().zip(&rot_axes).fold(DQuat::IDENTITY, |q, (a, axis)| q * channel_rotation(Channel::Rotation(*axis), *a));
             world_pos[e] = position;
             world_rot[e] = (parent_rot * written).normalize();
+            off[e] = off[e].max(position.distance(sim_pos[j]));
             locals[e] = (translation, angles);
         }
         exported_row(&new_sk, &locals, &mut values);
@@ -328,7 +367,7 @@ pub fn simulated_bvh(capture: &Capture, prepared: &PreparedCapture, output: &Run
         return Err(ExportError::NotFinite { frame });
     }
     let motion = Motion::new(bvh.motion.frame_time(), new_sk.channel_count(), values).ok_or_else(|| ExportError::Mismatch("channel count".into()))?;
-    Ok(Bvh { skeleton: new_sk, motion })
+    Ok((Bvh { skeleton: new_sk, motion }, off))
 }
 
 #[cfg(test)]

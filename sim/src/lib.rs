@@ -51,7 +51,7 @@ mod validate;
 mod welford;
 mod world;
 
-pub use body_plan::{BodyPlan, BodyShape, BodySpec, LinkSpec};
+pub use body_plan::{BodyPlan, BodyShape, BodySpec, Branch, LinkSpec};
 pub use central_difference::{CentralDifference, ORDERS, is_valid_order, valid_orders};
 pub use config::{BodyModel, ControlParams, ControllerKind, FloorFit, KvScale, SimConfig, critical_kp};
 pub use floor::FloorPlane;

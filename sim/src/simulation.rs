@@ -45,7 +45,7 @@ pub const DIVERGENCE_HEIGHTS: f64 = 5.0;
 pub const DIVERGENCE_SPEED_HEIGHTS: f64 = 40.0;
 
 /// A body's simulated pose at one frame, in the file's units and axes.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct BodyPose {
     /// The joint this body belongs to.
     pub joint: usize,
@@ -59,6 +59,9 @@ pub struct BodyPose {
     pub half: DVec3,
     /// Radius (file units).
     pub radius: f64,
+    /// A compound's further bones: each one's end joint and that joint's point in the body
+    /// frame (file units); the bone starts at `-half`. Empty for most bodies.
+    pub branches: Vec<(usize, DVec3)>,
 }
 
 /// The simulation stopped: bodies flew apart or a value became non-finite.
@@ -281,9 +284,10 @@ impl Simulation {
                 let state = self.world.state(i);
                 let t = self.targets.window().step(i);
                 let force = self.controller.force(self.world.mass(i), &state, t, k);
-                let torque = match body.shape {
-                    BodyShape::Capsule { .. } => self.world.inertia_times(i, self.controller.angular_acceleration(&state, t, k)),
-                    BodyShape::Sphere { .. } => Vec3::ZERO,
+                let torque = if body.tracks_orientation() {
+                    self.world.inertia_times(i, self.controller.angular_acceleration(&state, t, k))
+                } else {
+                    Vec3::ZERO
                 };
                 (force, torque)
             })
@@ -452,6 +456,7 @@ impl Simulation {
                     rotation: pose.rotation.as_dquat(),
                     half,
                     radius: f64::from(radius) / space.scale,
+                    branches: b.branches.iter().map(|br| (br.joint, br.end.as_dvec3() / space.scale)).collect(),
                 }
             })
             .collect()

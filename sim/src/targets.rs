@@ -2,7 +2,7 @@
 //! velocity, velocity scale, orientation) the control laws track, and the window of three
 //! frames of them (f−1, f, f+1) that one step from f to f+1 needs.
 
-use crate::body_plan::{BodyPlan, BodyShape};
+use crate::body_plan::{BodyPlan, BodyShape, BodySpec};
 use crate::controller::{BodyTarget, MAX_STEP_ROTATION, StepTargets, step_angular_velocity};
 use crate::prepared::PreparedCapture;
 use crate::scaled_motion::ScaledMotion;
@@ -83,7 +83,7 @@ impl TargetWindow {
         plan.bodies
             .iter()
             .zip(self.current().iter().zip(self.next()))
-            .filter(|(b, _)| matches!(b.shape, BodyShape::Capsule { .. }))
+            .filter(|(b, _)| b.tracks_orientation())
             .map(|(_, (c, n))| (n.rotation * c.rotation.inverse()).normalize().angle_between(Quat::IDENTITY))
             .fold(0.0f32, f32::max)
     }
@@ -253,11 +253,9 @@ impl Targeting<'_> {
         let space = &self.setup.space;
         let kvc = self.setup.params.kvc;
         for (i, b) in self.plan.bodies.iter().enumerate() {
-            let w = b.tip_weight();
-            let base = b.base.unwrap_or(b.joint);
-            let com = space.to_sim(f.positions[base] * (1.0 - w) + f.positions[b.joint] * w);
+            let com = space.to_sim(com_blend(b, f.positions));
             let raw_velocity = match f.velocities {
-                Some(v) => space.vector_to_sim(v[base] * (1.0 - w) + v[b.joint] * w),
+                Some(v) => space.vector_to_sim(com_blend(b, v)),
                 None => previous.map_or(Vec3::ZERO, |p| (com - p[i].com) / self.dt as f32),
             };
             let scale = if self.scale_velocities { (kvc * self.setup.kv(b.joint, frame)) as f32 } else { 1.0 };
@@ -278,6 +276,14 @@ impl Targeting<'_> {
             out[i] = BodyTarget { com, velocity: raw_velocity, scale, rotation };
         }
     }
+}
+
+/// Body `b`'s centre of mass (or its velocity) blended from its joints' `values`: the base and
+/// the bone ends, weighted by where the body's mass lies.
+fn com_blend(b: &BodySpec, values: &[DVec3]) -> DVec3 {
+    let base = b.base.unwrap_or(b.joint);
+    let along = values[base] * b.base_weight() + values[b.joint] * b.tip_weight();
+    b.branches.iter().fold(along, |sum, br| sum + values[br.joint] * b.branch_weight(br))
 }
 
 /// True when the `pd` (or `torque`) law runs with velocity scales, which it applies to the pose.

@@ -57,6 +57,8 @@ impl std::fmt::Debug for SkeletonWorld {
     }
 }
 
+/// The body's mass and inertia: its shape, the branches of a compound, and the point masses
+/// at their ends.
 fn mass_properties(spec: &BodySpec) -> MassProperties {
     let mut props = match spec.shape {
         BodyShape::Sphere { .. } => MassProperties::from_ball(1.0, spec.inertia_radius),
@@ -66,14 +68,27 @@ fn mass_properties(spec: &BodySpec) -> MassProperties {
     if spec.extra_mass > 0.0 {
         props += MassProperties::new(spec.joint_point(), spec.extra_mass as f32, Vec3::ZERO);
     }
+    let radius = match spec.shape {
+        BodyShape::Sphere { radius } | BodyShape::Capsule { radius, .. } => radius,
+    };
+    for branch in &spec.branches {
+        let mut bone = MassProperties::from_capsule(1.0, spec.base_point(), branch.end, radius);
+        bone.set_mass(branch.mass as f32, true);
+        props += bone;
+        if branch.extra_mass > 0.0 {
+            props += MassProperties::new(branch.end, branch.extra_mass as f32, Vec3::ZERO);
+        }
+    }
     props
 }
 
-fn collider(spec: &BodySpec) -> ColliderBuilder {
-    match spec.shape {
-        BodyShape::Sphere { radius } => ColliderBuilder::ball(radius),
-        BodyShape::Capsule { half, radius } => ColliderBuilder::capsule_from_endpoints(-half, half, radius),
-    }
+/// The body's colliders: its shape, and a capsule per branch of a compound.
+fn colliders(spec: &BodySpec) -> Vec<ColliderBuilder> {
+    let (own, radius) = match spec.shape {
+        BodyShape::Sphere { radius } => (ColliderBuilder::ball(radius), radius),
+        BodyShape::Capsule { half, radius } => (ColliderBuilder::capsule_from_endpoints(-half, half, radius), radius),
+    };
+    std::iter::once(own).chain(spec.branches.iter().map(|br| ColliderBuilder::capsule_from_endpoints(spec.base_point(), br.end, radius))).collect()
 }
 
 impl SkeletonWorld {
@@ -121,8 +136,9 @@ impl SkeletonWorld {
             // its mass is the plan's), rather than Rapier's one-collider `insert`.
             let h = physics.insert_body(body);
             if let Some(ground) = setup.ground.filter(|_| spec.ground_contact) {
-                let c = collider(spec).density(0.0).friction(ground.friction).collision_groups(BODY_GROUPS);
-                physics.insert_collider(c, Some(h));
+                for c in colliders(spec) {
+                    physics.insert_collider(c.density(0.0).friction(ground.friction).collision_groups(BODY_GROUPS), Some(h));
+                }
                 if let (Some(heel), BodyShape::Capsule { radius, .. }) = (spec.heel, spec.shape) {
                     let ball = ColliderBuilder::ball(radius).translation(heel).density(0.0).friction(ground.friction).collision_groups(BODY_GROUPS);
                     physics.insert_collider(ball, Some(h));

@@ -193,3 +193,38 @@ fn an_export_is_readable_or_refused_never_nan() {
         Err(e) => assert!(e.to_string().contains("not finite"), "{e}"),
     }
 }
+
+/// Under the independent model the joints are free spheres: where one leaves its bone farther
+/// than the export's tolerance (jumping_jacks' spheres drift up to 2 mm along theirs), the
+/// joint is written with translation channels (zero OFFSET), and the export reproduces every
+/// joint within the tolerance; the constrained run of the same file keeps its rig.
+#[test]
+fn independent_spheres_that_leave_their_bones_are_written_as_moving_joints() {
+    let Some(path) = shared("cmu/variants/jumping_jacks_animdrawings_cmu1.bvh") else { return };
+    let capture = Capture::load(&path, CaptureOptions::default()).unwrap();
+    let prepared = PreparedCapture::new(&capture);
+    let moving = |bvh: &Bvh| bvh.skeleton.joints().iter().filter(|j| j.parent.is_some() && j.channels.iter().any(|c| c.is_position())).count();
+    for model in [BodyModel::Independent, BodyModel::Constrained] {
+        let config = SimConfig { model, frames: Some([0, 119]), ..SimConfig::default() };
+        let out = run(&prepared, &config, Record { poses: true, ..Record::default() }).unwrap();
+        let exported = simulated_bvh(&capture, &prepared, &out).unwrap();
+        let again = Bvh::parse(exported.to_bvh_string().as_bytes(), "exported").unwrap();
+        let kin = Kinematics::new(&again, PositionChannels::Auto);
+        let joints: Vec<usize> = again.skeleton.joint_indices().collect();
+        let mut worst: f64 = 0.0;
+        for (k, &frame) in out.frames.iter().enumerate() {
+            let pose = kin.pose(frame);
+            for (j, &e) in joints.iter().enumerate() {
+                worst = worst.max(pose.positions[e].distance(out.positions[k][j]));
+            }
+        }
+        let mm = worst * out.info.metres_per_unit * 1000.0;
+        if model == BodyModel::Independent {
+            assert!(moving(&again) > 0, "the drifting spheres get translation channels");
+            assert!(mm <= mocapsim_sim::export::STRETCH_TOLERANCE_M * 1000.0 + 1e-6, "{mm} mm");
+        } else {
+            assert_eq!(moving(&again), 0, "a linked skeleton keeps its OFFSETs");
+            assert!(mm < 1.0, "{mm} mm");
+        }
+    }
+}

@@ -66,12 +66,15 @@ struct BodyInfo {
     joint: String,
     /// The joint its capsule starts from (`null` for a sphere).
     from: Option<String>,
-    /// `capsule` or `sphere`.
+    /// `capsule`, `sphere`, or `compound` (several bones leaving one joint: a capsule each).
     shape: &'static str,
+    /// The joints at the ends of its bones (its own, then a compound's branches; empty for a
+    /// sphere).
+    bones: Vec<String>,
     /// Its mass (kg with the defaults: 1 per body).
     mass: f64,
-    /// The joints whose simulated position is a point of this body: its own, and the joints at
-    /// the end of zero-length bones that share it.
+    /// The joints whose simulated position is a point of this body: its own, a compound's
+    /// branch joints, and the joints at the end of zero-length bones that share it.
     joints: Vec<String>,
 }
 
@@ -108,9 +111,11 @@ fn bodies(prepared: &PreparedCapture) -> Option<BodiesInfo> {
             joint: name(spec.joint),
             from: spec.base.map(name),
             shape: match spec.shape {
+                _ if !spec.branches.is_empty() => "compound",
                 BodyShape::Capsule { .. } => "capsule",
                 BodyShape::Sphere { .. } => "sphere",
             },
+            bones: spec.bone_ends().map(|(j, _)| name(j)).collect(),
             mass: spec.mass(),
             joints: plan.reference.iter().enumerate().filter(|(_, r)| r.body == b).map(|(j, _)| name(j)).collect(),
         })
@@ -254,7 +259,12 @@ fn print_text(r: &InfoReport) {
         let fixed = p.links.iter().filter(|l| l.kind == "fixed").count();
         println!("bodies:      {} rigid bodies, {} links ({fixed} fixed), as a default simulate builds them", p.bodies.len(), p.links.len());
         for b in &p.bodies {
-            let others: Vec<&str> = b.joints.iter().filter(|j| **j != b.joint).map(String::as_str).collect();
+            let branches: Vec<&str> = b.bones.iter().filter(|j| **j != b.joint).map(String::as_str).collect();
+            if !branches.is_empty() {
+                let from = b.from.as_ref().unwrap_or(&b.joint);
+                println!("  the body of {} also carries the bones to {} (all leave {from}, which turns them together)", b.joint, branches.join(", "));
+            }
+            let others: Vec<&str> = b.joints.iter().filter(|j| **j != b.joint && !b.bones.contains(j)).map(String::as_str).collect();
             if !others.is_empty() {
                 println!("  the body of {} also carries {} (zero-length bones)", b.joint, others.join(", "));
             }

@@ -131,10 +131,11 @@ impl TorqueLaw {
         let mut out = Vec::new();
         for (i, b) in plan.bodies.iter().enumerate().filter(|(_, b)| b.ground_contact) {
             let (origin, rotation) = poses[i];
-            let mut ends: Vec<DVec3> = match b.shape {
-                BodyShape::Capsule { half, .. } => vec![half.as_dvec3(), -half.as_dvec3()],
-                BodyShape::Sphere { .. } => vec![DVec3::ZERO],
+            let own = match b.shape {
+                BodyShape::Capsule { half, .. } => vec![half, -half],
+                BodyShape::Sphere { .. } => vec![glam::Vec3::ZERO],
             };
+            let mut ends: Vec<DVec3> = own.into_iter().chain(b.branches.iter().map(|br| br.end)).map(|p| p.as_dvec3()).collect();
             ends.extend(b.heel.map(|h| h.as_dvec3()));
             for end in &ends {
                 let p = origin + rotation * *end;

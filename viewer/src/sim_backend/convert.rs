@@ -36,8 +36,9 @@ pub fn playback_from_run(prepared: &PreparedCapture, out: &RunOutput, space: &Re
     // same way (squared distance of each simulated reference point from its joint).
     let start_error = mocap(first_frame)?.iter().zip(&out.positions[0]).map(|(m, s)| m.distance_squared(*s) as f32).collect();
     let sq_error = std::iter::once(start_error).chain(out.trace.iter().cloned()).collect();
-    let bodies = out.poses.iter().map(|row| row.iter().map(|pose| body_shape(pose, space)).collect()).collect();
-    let body_joint = out.poses[0].iter().map(|p| p.joint).collect();
+    // A compound body is drawn (and picked) bone by bone: each shape names its bone's joint.
+    let bodies = out.poses.iter().map(|row| row.iter().flat_map(|pose| body_shapes(pose, space)).map(|(_, s)| s).collect()).collect();
+    let body_joint = out.poses[0].iter().flat_map(|pose| body_shapes(pose, space)).map(|(j, _)| j).collect();
     let bones = prepared.parent.iter().enumerate().filter_map(|(child, parent)| parent.map(|p| (p, child))).collect();
     let forces = run_forces(prepared, out, space, &ghost)?;
     let playback = Playback {
@@ -105,6 +106,20 @@ pub fn body_shape(pose: &BodyPose, space: &RenderSpace) -> PlacedShape {
     }
 }
 
+/// Every shape of one body with the joint it stands for: [`body_shape`] for the body's own
+/// joint, then a capsule from the base point to each branch's joint (a compound body).
+pub fn body_shapes(pose: &BodyPose, space: &RenderSpace) -> Vec<(usize, PlacedShape)> {
+    let radius = space.length(pose.radius);
+    let base = space.point(pose.origin - pose.rotation * pose.half);
+    std::iter::once((pose.joint, body_shape(pose, space)))
+        .chain(
+            pose.branches
+                .iter()
+                .map(|&(joint, end)| (joint, PlacedShape::Capsule { a: base, b: space.point(pose.origin + pose.rotation * end), radius })),
+        )
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -121,6 +136,7 @@ mod tests {
             rotation: DQuat::from_rotation_z(std::f64::consts::FRAC_PI_2),
             half: DVec3::new(1.0, 0.0, 0.0),
             radius: 0.2,
+            branches: Vec::new(),
         };
         let PlacedShape::Capsule { a, b, radius } = body_shape(&pose, &space) else {
             panic!("expected a capsule");
@@ -129,7 +145,26 @@ mod tests {
         assert!(a.distance(Vec3::new(0.0, 1.0, 0.5)) < 1e-5, "{a}");
         assert!(b.distance(Vec3::new(0.0, 1.0, -0.5)) < 1e-5, "{b}");
         assert!((radius - 0.1).abs() < 1e-6);
-        let sphere = BodyPose { half: DVec3::ZERO, base: None, ..pose };
+        let sphere = BodyPose { half: DVec3::ZERO, base: None, ..pose.clone() };
         assert_eq!(body_shape(&sphere, &space), PlacedShape::Sphere { center: Vec3::new(0.0, 1.0, 0.0), radius: 0.1 });
+    }
+
+    #[test]
+    fn a_compound_is_drawn_bone_by_bone_from_its_base_point() {
+        let space = RenderSpace::new(UpAxis::Y, 1.0).expect("space");
+        // Base joint at the origin, own bone to (2, 0, 0), a branch to (0, 1, 0).
+        let pose = BodyPose {
+            joint: 3,
+            base: Some(2),
+            origin: DVec3::new(1.0, 0.0, 0.0),
+            rotation: DQuat::IDENTITY,
+            half: DVec3::new(1.0, 0.0, 0.0),
+            radius: 0.1,
+            branches: vec![(4, DVec3::new(-1.0, 1.0, 0.0))],
+        };
+        let shapes = body_shapes(&pose, &space);
+        assert_eq!(shapes.iter().map(|(j, _)| *j).collect::<Vec<_>>(), [3, 4]);
+        let PlacedShape::Capsule { a, b, .. } = shapes[1].1 else { panic!("expected a capsule") };
+        assert!(a.distance(Vec3::ZERO) < 1e-6 && b.distance(Vec3::new(0.0, 1.0, 0.0)) < 1e-6, "{a} {b}");
     }
 }

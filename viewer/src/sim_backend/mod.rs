@@ -21,7 +21,7 @@ use mocapsim_sim::{MetricsDoc, Record, RunOutput, Scenario, SimConfig};
 
 use crate::backend::{Backend, CaptureInfo};
 use crate::playback::Playback;
-pub use convert::{body_shape, playback_from_run, run_forces};
+pub use convert::{body_shape, body_shapes, playback_from_run, run_forces};
 pub use space::RenderSpace;
 
 /// What the run records: the per-joint errors and body poses the viewer draws, and (with the
