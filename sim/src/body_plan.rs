@@ -233,7 +233,6 @@ impl BodyPlan {
         // the same joint joins it as a branch.
         let mut started_at: Vec<Option<usize>> = vec![None; n];
         // Parents precede children, so a joint's parent point is known when it is reached.
-        #[expect(clippy::needless_range_loop, reason = "`j` indexes the capture's joint tables and the plan's together")]
         for j in 0..n {
             let mass = setup.joints[j].mass;
             if merged(j) {

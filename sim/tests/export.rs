@@ -30,15 +30,7 @@ fn exported_motion_reproduces_the_simulated_positions() {
         assert_eq!(again.skeleton, capture.bvh.skeleton);
         assert_eq!(again.motion.frame_time(), capture.bvh.motion.frame_time());
         assert_eq!(again.motion.frame_count(), capture.bvh.motion.frame_count(), "T-pose kept as frame 0");
-        let kin = Kinematics::new(&again, PositionChannels::Auto);
-        let joints: Vec<usize> = again.skeleton.joint_indices().collect();
-        let mut worst: f64 = 0.0;
-        for (k, &frame) in out.frames.iter().enumerate() {
-            let pose = kin.pose(frame);
-            for (j, &e) in joints.iter().enumerate() {
-                worst = worst.max(pose.positions[e].distance(out.positions[k][j]));
-            }
-        }
+        let worst = farthest_from_the_run(&again, &out);
         // A rigid skeleton reproduces a simulation exactly only as far as the simulation itself
         // is one: the skeleton model's unlinked capsules start a little off their parent's end.
         let mut defect: f64 = 0.0;
@@ -57,6 +49,20 @@ fn exported_motion_reproduces_the_simulated_positions() {
             assert!(mm < 1.0, "{model:?}: {mm} mm");
         }
     }
+}
+
+/// How far the joints of `bvh` (read under `auto`) are from the run's positions at worst.
+fn farthest_from_the_run(bvh: &Bvh, out: &mocapsim_sim::RunOutput) -> f64 {
+    let kin = Kinematics::new(bvh, PositionChannels::Auto);
+    let joints: Vec<usize> = bvh.skeleton.joint_indices().collect();
+    let mut worst: f64 = 0.0;
+    for (k, &frame) in out.frames.iter().enumerate() {
+        let pose = kin.pose(frame);
+        for (j, &e) in joints.iter().enumerate() {
+            worst = worst.max(pose.positions[e].distance(out.positions[k][j]));
+        }
+    }
+    worst
 }
 
 /// World positions of every entry (End Sites included) at every frame of `bvh`, read with
@@ -209,15 +215,7 @@ fn independent_spheres_that_leave_their_bones_are_written_as_moving_joints() {
         let out = run(&prepared, &config, Record { poses: true, ..Record::default() }).unwrap();
         let exported = simulated_bvh(&capture, &prepared, &out).unwrap();
         let again = Bvh::parse(exported.to_bvh_string().as_bytes(), "exported").unwrap();
-        let kin = Kinematics::new(&again, PositionChannels::Auto);
-        let joints: Vec<usize> = again.skeleton.joint_indices().collect();
-        let mut worst: f64 = 0.0;
-        for (k, &frame) in out.frames.iter().enumerate() {
-            let pose = kin.pose(frame);
-            for (j, &e) in joints.iter().enumerate() {
-                worst = worst.max(pose.positions[e].distance(out.positions[k][j]));
-            }
-        }
+        let worst = farthest_from_the_run(&again, &out);
         let mm = worst * out.info.metres_per_unit * 1000.0;
         if model == BodyModel::Independent {
             assert!(moving(&again) > 0, "the drifting spheres get translation channels");
