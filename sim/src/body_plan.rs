@@ -67,7 +67,8 @@ pub enum BodyShape {
 pub struct Branch {
     /// The joint at the bone's end.
     pub joint: usize,
-    /// That joint's point in the body frame (the bone starts at the base point, `-half`).
+    /// That joint's point in the body frame (the bone starts at [`BodySpec::base_point`]: a
+    /// capsule's `-half`, a sphere's centre).
     pub end: Vec3,
     /// Mass of the bone's capsule.
     pub mass: f64,

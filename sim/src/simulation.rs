@@ -60,7 +60,8 @@ pub struct BodyPose {
     /// Radius (file units).
     pub radius: f64,
     /// A compound's further bones: each one's end joint and that joint's point in the body
-    /// frame (file units); the bone starts at `-half`. Empty for most bodies.
+    /// frame (file units); the bone starts at `-half` (a sphere's centre, where `half` is
+    /// zero). Empty for most bodies.
     pub branches: Vec<(usize, DVec3)>,
 }
 

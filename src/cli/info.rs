@@ -68,8 +68,8 @@ struct BodyInfo {
     from: Option<String>,
     /// `capsule`, `sphere`, or `compound` (several bones leaving one joint: a capsule each).
     shape: &'static str,
-    /// The joints at the ends of its bones (its own, then a compound's branches; empty for a
-    /// sphere).
+    /// The joints at the ends of its bones: a capsule's own, then a compound's branches (a
+    /// sphere carries only branches: a root's bones; empty for a plain sphere).
     bones: Vec<String>,
     /// Its mass (kg with the defaults: 1 per body).
     mass: f64,
