@@ -5,15 +5,14 @@
 //! `scripts/blender_import.py`) and compares, frame by frame, every joint:
 //! - `simulate X --out x.bvh --positions-out x.csv`: Blender's reading of x.bvh is x.csv, the
 //!   simulated positions, within 1 mm (in the capture's real units), for the independent and
-//!   the constrained models; for the `torque` controller (a figure moved by joint torques),
-//!   Blender reads its export exactly as our parser does, and the table shows how far that is
-//!   from the simulation (as far as the run opens its joints, which a BVH bone cannot stretch
-//!   to follow: `max_joint_gap_mm`, an open goal of the torque mode);
+//!   the constrained models and the `torque` controller (a figure moved by joint torques, whose
+//!   links open by millimetres under its weight: the export gives those joints translation
+//!   channels), and Blender reads each export as our parser does;
 //! - Blender's reading of the original X is ours (`positions --position-channels replace`, the
 //!   rule Blender's importer follows), within 1 mm;
 //! - `simulate X --model constrained --out x.glb --positions-out x.csv`: Blender's glTF importer
-//!   reads x.glb as the simulation (the constrained model's bound: the glTF is built from the
-//!   same BVH export), and within 1 mm of what its BVH importer reads from that export.
+//!   reads x.glb as the simulation within 1 mm (the glTF is built from the same BVH export),
+//!   and within 1 mm of what its BVH importer reads from that export.
 //!
 //! It needs Blender: `scripts/install-blender.sh` puts bpy in `target/blender-venv` (or
 //! `$MOCAPSIM_BLENDER_VENV`). Without it the test says so and passes, unless
@@ -70,25 +69,12 @@ const PASSING: &[&str] = &[
     "cmu/variants/131_03_3dsmax.bvh",
     "cmu/variants/jumping_jacks_animdrawings_cmu1.bvh",
     "other/bvhpython_test_freebvh.bvh",
-];
-
-/// KNOWN FAILURES: captures whose export does not reproduce the simulation within
-/// [`BOUND_MM`], held meanwhile to a looser bound per model, `(file, independent mm,
-/// constrained mm)`, about twice what they measured (`torque` runs on the constrained model's
-/// bodies and is held to the constrained bound). Blender still reads each export exactly as
-/// our own parser does, and the original as we do, within [`BOUND_MM`]: the error is the
-/// simulation's, which a rigid rig cannot follow. The constrained run opens its links by a few
-/// tenths of a millimetre, and a BVH bone cannot stretch, so along a chain of short bones the
-/// openings add up (move a file to [`PASSING`] once it passes):
-/// - martial_04_daz (1.30 mm): the first step, from a start pose whose bodies move at their own
-///   targets' velocities without turning, opens the arm's and fingers' links at once (frame 2;
-///   0.58 mm at worst after it);
-/// - bvhfilesjl_Example (1.09 mm): seven neck vertebrae of 2 mm each;
-/// - sfu_0005_Jogging001 (1.05 mm).
-const KNOWN_FAILURES: &[(&str, f64, f64)] = &[
-    ("cmu/variants/martial_04_daz.bvh", BOUND_MM, 2.5),
-    ("other/bvhfilesjl_Example.bvh", BOUND_MM, 2.2),
-    ("other/sfu_0005_Jogging001.bvh", BOUND_MM, 2.1),
+    // Chains of short bones whose links open by a few tenths of a millimetre each (martial's
+    // fingers at the first step, Example's seven 2 mm neck vertebrae): 1.05 to 1.3 mm while
+    // the constrained export kept every OFFSET, now those joints translate.
+    "cmu/variants/martial_04_daz.bvh",
+    "other/bvhfilesjl_Example.bvh",
+    "other/sfu_0005_Jogging001.bvh",
 ];
 
 /// Well-formed files left out, and why.
@@ -97,10 +83,6 @@ const LEFT_OUT: &[(&str, &str)] = &[
     ("other/bvhfilesjl_DAZ3D.bvh", "a single frame: nothing to simulate"),
     ("cmu/141_02.bvh", "the bundled fixtures/bvh/141_02.bvh, checked always"),
 ];
-
-/// Captures the `torque` controller is not run on here, and why.
-const TORQUE_LEFT_OUT: &[(&str, &str)] =
-    &[("other/animdrawings_fair1_dab.bvh", "the torque figure falls apart (links open by half a metre within 120 frames) and diverges at frame 13")];
 
 /// The runs whose exports are checked: a name, and the flags that make it.
 const MODELS: [(&str, [&str; 2]); 3] =
@@ -182,7 +164,7 @@ fn gltf_gaps(case: &Case) -> (f64, f64) {
 struct Case {
     name: String,
     metres_per_unit: f64,
-    /// Per model: the model, its bound (mm), the exported BVH, the simulated positions, our
+    /// Per model: the model, the exported BVH, the simulated positions, our
     /// reading of the BVH and Blender's.
     runs: Vec<Run>,
     /// The capture, our reading of it, Blender's, and the frames compared (FIRST:LAST).
@@ -203,8 +185,6 @@ struct GltfRun {
 /// One simulation of a capture.
 struct Run {
     model: &'static str,
-    /// `None` for `torque`: its export is not held to the simulation (see the module doc).
-    bound_mm: Option<f64>,
     bvh: PathBuf,
     simulated: PathBuf,
     ours: PathBuf,
@@ -213,7 +193,7 @@ struct Run {
 
 /// Runs `info`, `simulate` and `positions` (per model, on the export) and `positions` on the
 /// capture, in `dir`.
-fn prepare(name: &str, capture: &Path, bounds_mm: [f64; 2], dir: &Path) -> Case {
+fn prepare(name: &str, capture: &Path, dir: &Path) -> Case {
     let file = capture.to_str().unwrap();
     let o = mocapsim(["info", file, "--json"]);
     assert!(o.status.success(), "{name}: {}", stderr(&o));
@@ -224,11 +204,9 @@ fn prepare(name: &str, capture: &Path, bounds_mm: [f64; 2], dir: &Path) -> Case 
     let last = (frames - 1).min(first + FRAMES - 1);
     let range = format!("{first}:{last}");
     let mut runs = Vec::new();
-    let torque = !TORQUE_LEFT_OUT.iter().any(|(f, _)| name == *f);
-    let bounds = [Some(bounds_mm[0]), Some(bounds_mm[1]), None];
-    for ((model, flags), bound_mm) in MODELS.into_iter().zip(bounds).filter(|((m, _), _)| *m != "torque" || torque) {
+    for (model, flags) in MODELS {
         let path = |suffix: &str| dir.join(format!("{model}{suffix}"));
-        let run = Run { model, bound_mm, bvh: path(".bvh"), simulated: path(".csv"), ours: path(".ours.csv"), blender: path(".blender.csv") };
+        let run = Run { model, bvh: path(".bvh"), simulated: path(".csv"), ours: path(".ours.csv"), blender: path(".blender.csv") };
         let (bvh, csv) = (run.bvh.to_str().unwrap(), run.simulated.to_str().unwrap());
         let o = mocapsim(["simulate", file, flags[0], flags[1], "--frames", &range, "--out", bvh, "--positions-out", csv]);
         assert!(o.status.success(), "{name} {model}: {}", stderr(&o));
@@ -257,13 +235,12 @@ fn prepare(name: &str, capture: &Path, bounds_mm: [f64; 2], dir: &Path) -> Case 
 fn blender_reads_our_exports_and_our_readings_of_captures() {
     let Some(python) = blender_python() else { return };
     let started = std::time::Instant::now();
-    let mut list: Vec<(String, PathBuf, [f64; 2])> = vec![("fixtures/bvh/141_02.bvh".into(), fixture("141_02.bvh"), [BOUND_MM; 2])];
+    let mut list: Vec<(String, PathBuf)> = vec![("fixtures/bvh/141_02.bvh".into(), fixture("141_02.bvh"))];
     let shared_dir = root().join("../shared/data/bvh");
     if shared_dir.is_dir() {
         // Every well-formed file of the collection is in exactly one list, so a new one is not
         // silently left out.
-        let listed: Vec<&str> =
-            PASSING.iter().copied().chain(KNOWN_FAILURES.iter().map(|(f, _, _)| *f)).chain(LEFT_OUT.iter().map(|(f, _)| *f)).collect();
+        let listed: Vec<&str> = PASSING.iter().copied().chain(LEFT_OUT.iter().map(|(f, _)| *f)).collect();
         let unique: BTreeSet<&str> = listed.iter().copied().collect();
         assert_eq!(unique.len(), listed.len(), "a file is listed twice");
         for sub in ["cmu", "cmu/variants", "other"] {
@@ -271,16 +248,13 @@ fn blender_reads_our_exports_and_our_readings_of_captures() {
                 let file = entry.unwrap().file_name().into_string().unwrap();
                 if file.ends_with(".bvh") {
                     let rel = format!("{sub}/{file}");
-                    assert!(unique.contains(rel.as_str()), "{rel} is in none of PASSING, KNOWN_FAILURES, LEFT_OUT");
+                    assert!(unique.contains(rel.as_str()), "{rel} is in neither PASSING nor LEFT_OUT");
                 }
             }
         }
     }
     for rel in PASSING {
-        list.extend(shared(rel).map(|p| (rel.to_string(), p, [BOUND_MM; 2])));
-    }
-    for (rel, independent, constrained) in KNOWN_FAILURES {
-        list.extend(shared(rel).map(|p| (rel.to_string(), p, [*independent, *constrained])));
+        list.extend(shared(rel).map(|p| (rel.to_string(), p)));
     }
 
     // Simulate on both cores, then one Blender process imports everything.
@@ -293,10 +267,10 @@ fn blender_reads_our_exports_and_our_readings_of_captures() {
                     let mut done = Vec::new();
                     loop {
                         let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-                        let Some((name, path, bounds)) = list.get(i) else { break };
+                        let Some((name, path)) = list.get(i) else { break };
                         let case_dir = dir.path().join(i.to_string());
                         std::fs::create_dir(&case_dir).unwrap();
-                        done.push((i, prepare(name, path, *bounds, &case_dir)));
+                        done.push((i, prepare(name, path, &case_dir)));
                     }
                     done
                 })
@@ -336,8 +310,8 @@ fn blender_reads_our_exports_and_our_readings_of_captures() {
             assert!(tpose <= 1, "{what}: {} exported frames for {} simulated", exported_frames.len(), simulated_frames.len());
             let shift = tpose as isize - *simulated_frames.first().unwrap() as isize;
             let err = mm(largest_gap(&simulated, &blender, shift, &what));
-            if let Some(bound) = run.bound_mm.filter(|b| err > *b) {
-                failures.push(format!("{what}: Blender reads the export {err:.4} mm from the simulation (bound {bound} mm)"));
+            if err > BOUND_MM {
+                failures.push(format!("{what}: Blender reads the export {err:.4} mm from the simulation (bound {BOUND_MM} mm)"));
             }
             // Whatever the export's own error, Blender and our parser read the same file.
             assert_eq!(ours.len(), blender.len(), "{what}: our reading and Blender's have different rows");
@@ -346,9 +320,6 @@ fn blender_reads_our_exports_and_our_readings_of_captures() {
                 failures.push(format!("{what}: Blender reads the export {readers:.4} mm from our reading of it (bound {BOUND_MM} mm)"));
             }
             row += &format!(" {:>10.4} ({:>9.6})", err, readers);
-        }
-        if case.runs.len() < MODELS.len() {
-            row += &format!(" {:>22}", "-");
         }
         let (_, ours, blender, range) = &case.original;
         let (ours, blender) = (read_positions(ours, 2), read_positions(blender, 1));
@@ -360,9 +331,8 @@ fn blender_reads_our_exports_and_our_readings_of_captures() {
             failures.push(format!("{} original: Blender reads it {err:.4} mm from our reading (bound {BOUND_MM} mm)", case.name));
         }
         let (sim_mm, readers_mm) = gltf_gaps(case);
-        let constrained_bound = case.runs.iter().find(|r| r.model == "constrained").and_then(|r| r.bound_mm).unwrap();
-        if sim_mm > constrained_bound {
-            failures.push(format!("{} glTF: Blender reads it {sim_mm:.4} mm from the simulation (bound {constrained_bound} mm)", case.name));
+        if sim_mm > BOUND_MM {
+            failures.push(format!("{} glTF: Blender reads it {sim_mm:.4} mm from the simulation (bound {BOUND_MM} mm)", case.name));
         }
         if readers_mm > BOUND_MM {
             failures.push(format!("{} glTF: Blender's glTF and BVH readings differ by {readers_mm:.4} mm (bound {BOUND_MM} mm)", case.name));

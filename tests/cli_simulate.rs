@@ -78,23 +78,37 @@ fn exported_bvh_and_positions_round_trip_through_the_cli() {
     // Millimetres per BVH unit, as the run reports it (CMU units are 0.056444 m).
     let mm_per_unit = json(&m)["run"]["metres_per_unit"].as_f64().unwrap() * 1000.0;
     // The exported file's own positions match the simulated positions, row for row.
-    let exported = stdout(&mocapsim(["positions", bvh.to_str().unwrap()]));
     let simulated = std::fs::read_to_string(&csv).unwrap();
-    assert_eq!(exported.lines().count(), simulated.lines().count());
     assert_eq!(simulated.lines().next(), Some("frame,time,joint,x,y,z"));
     // A row per simulated frame (1..=112) and joint: rows to compare, not an empty pass.
     assert_eq!(simulated.lines().count(), 1 + 112 * 31);
-    let mut worst: f64 = 0.0;
-    for (a, b) in exported.lines().zip(simulated.lines()).skip(1) {
-        let (a, b): (Vec<&str>, Vec<&str>) = (a.split(',').collect(), b.split(',').collect());
-        assert_eq!(a[..3], b[..3]);
-        for k in 3..6 {
-            worst = worst.max((a[k].parse::<f64>().unwrap() - b[k].parse::<f64>().unwrap()).abs());
+    let worst_mm = |bvh: &std::path::Path| {
+        let exported = stdout(&mocapsim(["positions", bvh.to_str().unwrap()]));
+        assert_eq!(exported.lines().count(), simulated.lines().count());
+        let mut worst: f64 = 0.0;
+        for (a, b) in exported.lines().zip(simulated.lines()).skip(1) {
+            let (a, b): (Vec<&str>, Vec<&str>) = (a.split(',').collect(), b.split(',').collect());
+            assert_eq!(a[..3], b[..3]);
+            for k in 3..6 {
+                worst = worst.max((a[k].parse::<f64>().unwrap() - b[k].parse::<f64>().unwrap()).abs());
+            }
         }
-    }
-    // 2.7 mm measured: the skeleton model's unlinked capsules start up to 3.9 mm off their
-    // parent's end, which one rigid skeleton cannot follow (sim/tests/export.rs).
-    assert!(worst * mm_per_unit < 5.0, "exported positions within 5 mm: {} mm", worst * mm_per_unit);
+        worst * mm_per_unit
+    };
+    let translating = |bvh: &std::path::Path| std::fs::read_to_string(bvh).unwrap().matches("Xposition").count();
+    // The default export gives the joints the skeleton model's parted capsules moved off the
+    // rig translation channels: within 0.5 mm (the CSV's 6 decimals on top).
+    let exact = worst_mm(&bvh);
+    assert!(exact < 0.51, "exact export within 0.5 mm: {exact} mm");
+    assert!(translating(&bvh) > 1, "joints besides the root translate");
+    // `--export-joints rigid` keeps every OFFSET: 2.7 mm measured, since the skeleton model's
+    // unlinked capsules start up to 3.9 mm off their parent's end (sim/tests/export.rs).
+    let rigid = dir.path().join("rigid.bvh");
+    let o = mocapsim(["simulate", f.to_str().unwrap(), "--model", "skeleton", "--export-joints", "rigid", "--out", rigid.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(translating(&rigid), 1, "the root alone translates");
+    let rigid_mm = worst_mm(&rigid);
+    assert!(rigid_mm > exact && rigid_mm < 5.0, "rigid export within 5 mm: {rigid_mm} mm");
     // Never over the input, never over an existing file without --force.
     let again = mocapsim(["simulate", f.to_str().unwrap(), "--out", bvh.to_str().unwrap()]);
     assert_eq!(again.status.code(), Some(2));

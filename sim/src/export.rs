@@ -20,15 +20,18 @@
 //! Rotations go back into each joint's own channel order, unwrapped by whole turns towards the
 //! capture's own values so curves stay continuous in an editor.
 //!
-//! Under the independent model the joints are free spheres, which no rigid rig reproduces
-//! exactly (they drift along their bones; one rotation cannot fit several children that move
-//! apart). A joint that the rotations leave farther than [`STRETCH_TOLERANCE_M`] from its sphere
-//! is written as moving (zero OFFSET, translation channels), until every joint is within it.
+//! A simulated joint is not always where a rigid rig can put it: the independent model's free
+//! spheres drift along their bones, the skeleton model's capsules part, and the links of the
+//! constrained model (and, carrying the figure's weight, of the torque controller) open by
+//! fractions of a millimetre to millimetres; one rotation cannot fit several children that
+//! move apart either. Under [`ExportJoints::Exact`] (the default) a joint that the rotations
+//! leave farther than [`STRETCH_TOLERANCE_M`] from where the run has it is written as moving
+//! (zero OFFSET, translation channels), until every joint is within it. [`ExportJoints::Rigid`]
+//! keeps every OFFSET and writes the closest rotations only.
 //!
 //! When the run starts right after a dropped T-pose frame, that frame is kept as frame 0, so
 //! the exported file numbers its frames like the original.
 
-use crate::config::BodyModel;
 use crate::prepared::PreparedCapture;
 use crate::run::RunOutput;
 use glam::{DMat3, DQuat, DVec3, EulerRot};
@@ -213,7 +216,27 @@ fn exported_row(sk: &Skeleton, rows: &[(DVec3, Vec<f64>)], out: &mut Vec<f64>) {
 /// other joint its constant local translation as the OFFSET and rotation channels only.
 /// Blender's importer (values in place of the OFFSET), three.js's (values added to it) and our
 /// own parser so see the same motion.
+///
+/// Joints the run moved off a rigid rig get translation channels ([`ExportJoints::Exact`]);
+/// [`simulated_bvh_with`] chooses.
 pub fn simulated_bvh(capture: &Capture, prepared: &PreparedCapture, output: &RunOutput) -> Result<Bvh, ExportError> {
+    simulated_bvh_with(capture, prepared, output, ExportJoints::Exact)
+}
+
+/// How an export writes the joints that a run moved off a rigid rig.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum ExportJoints {
+    /// Every joint within [`STRETCH_TOLERANCE_M`] of the run: a joint the rotations cannot
+    /// place there gets a zero OFFSET and translation channels.
+    #[default]
+    Exact,
+    /// The original OFFSETs and rotation channels only (the root keeps its translation): a
+    /// clean rig, as far from the run as its links opened.
+    Rigid,
+}
+
+/// [`simulated_bvh`] with the choice of how joints off a rigid rig are written.
+pub fn simulated_bvh_with(capture: &Capture, prepared: &PreparedCapture, output: &RunOutput, joints: ExportJoints) -> Result<Bvh, ExportError> {
     if output.positions.is_empty() || output.poses.is_empty() {
         return Err(ExportError::NoPoses);
     }
@@ -250,10 +273,10 @@ pub fn simulated_bvh(capture: &Capture, prepared: &PreparedCapture, output: &Run
     let tolerance = STRETCH_TOLERANCE_M / output.info.metres_per_unit;
     loop {
         let (bvh, off) = exported_motion(capture, prepared, output, &joint_of_entry, &rules)?;
-        // The independent model's joints are free points: those it moves off their bones
-        // get translation channels, until every joint is where the run has it.
+        // Joints the run moved off the rig get translation channels, until every joint is
+        // where the run has it.
         let stretched: Vec<usize> = (0..sk.len()).filter(|&e| matches!(rules[e], Some(Translation::Fixed(_))) && off[e] > tolerance).collect();
-        if output.info.model != BodyModel::Independent || stretched.is_empty() {
+        if joints == ExportJoints::Rigid || stretched.is_empty() {
             return Ok(bvh);
         }
         for e in stretched {
@@ -262,9 +285,9 @@ pub fn simulated_bvh(capture: &Capture, prepared: &PreparedCapture, output: &Run
     }
 }
 
-/// Under the independent model, a joint the export's rotations place farther than this from
-/// where the run has it (metres: its sphere left the bone's length, or a rotation could not
-/// fit all of a joint's children) is written with translation channels instead.
+/// Under [`ExportJoints::Exact`], a joint the export's rotations place farther than this from
+/// where the run has it (metres: its body left the bone's length, its link opened, or a
+/// rotation could not fit all of a joint's children) is written with translation channels.
 pub const STRETCH_TOLERANCE_M: f64 = 5e-4;
 
 /// The export under `rules`, and how far each joint entry of the written file lands from

@@ -191,7 +191,7 @@ impl Simulation {
             dt,
             frame,
             targets,
-            step_rule: StepRule::new(&setup),
+            step_rule: StepRule::new(&setup, dt),
             tracker: ErrorTracker::new(rig.joint_count(), setup.metres_per_unit * 1000.0),
             sq_errors: vec![0.0; rig.joint_count()],
             diverged: (!starts_finite).then_some(frame),

@@ -1,15 +1,17 @@
 //! How each frame is stepped: the physics substeps it takes and whether the solver gets extra
 //! sweeps, from how far its targets turn and how hard they accelerate.
 
-use crate::setup::{RunSetup, Substeps};
+use crate::setup::{MAX_SUBSTEPS, RunSetup, Substeps};
 
 /// Frames whose targets accelerate beyond this (m/s², 10 g) get extra solver sweeps.
 pub const DEMANDING_ACCELERATION: f32 = 98.1;
 
-/// The fewest substeps a frame takes under the `torque` law with adaptive substeps: its links
-/// and ground contacts carry the figure's weight, which two sweeps a frame do not hold (on
-/// 02_01, 1–2 substeps let a stance foot's links part by 7 cm; 4 keep them within 3 mm).
-pub const TORQUE_MIN_SUBSTEPS: usize = 4;
+/// The slowest physics step rate under the `torque` law with adaptive substeps, steps per
+/// second: its links and ground contacts carry the figure's weight, which two sweeps a 120 fps
+/// frame do not hold (on 02_01, 1–2 substeps let a stance foot's links part by 7 cm; 4 keep
+/// them within 3 mm). A rate, not a count per frame: a 30 fps capture takes 16 substeps a frame
+/// (with 4, `animdrawings_fair1_dab`'s torque figure diverged at frame 30).
+pub const TORQUE_MIN_STEP_RATE_HZ: f64 = 480.0;
 
 /// Frames needing more than this many substeps get extra solver sweeps too.
 pub const DEMANDING_SUBSTEPS: usize = 5;
@@ -34,58 +36,71 @@ pub(crate) struct StepRule {
 }
 
 impl StepRule {
-    /// The rule of a validated setup.
-    pub(crate) fn new(setup: &RunSetup) -> StepRule {
-        StepRule::with(setup.substeps, setup.torque.is_some(), (setup.space.scale / setup.metres_per_unit) as f32)
+    /// The rule of a validated setup whose frames last `dt` seconds.
+    pub(crate) fn new(setup: &RunSetup, dt: f64) -> StepRule {
+        StepRule::with(setup.substeps, setup.torque.is_some(), dt, (setup.space.scale / setup.metres_per_unit) as f32)
     }
 
-    /// The rule for substeps `substeps`, under the `torque` law or not, simulating in
-    /// `units_per_metre` units.
-    fn with(substeps: Substeps, torque: bool, units_per_metre: f32) -> StepRule {
+    /// The rule for substeps `substeps`, under the `torque` law or not, for frames of `dt`
+    /// seconds simulated in `units_per_metre` units.
+    fn with(substeps: Substeps, torque: bool, dt: f64, units_per_metre: f32) -> StepRule {
         // The links carry the whole weight under `torque`: fewer sweeps let them part.
-        let fewest = (torque && substeps == Substeps::Adaptive).then_some(TORQUE_MIN_SUBSTEPS);
+        let fewest = (torque && substeps == Substeps::Adaptive).then(|| torque_min_substeps(dt));
         StepRule { substeps, fewest, demanding_acceleration: DEMANDING_ACCELERATION * units_per_metre }
     }
 
     /// The plan for a frame whose capsule targets turn by at most `turn` radians and whose
     /// targets accelerate by at most `acceleration` (simulation units/s²).
     pub(crate) fn plan(&self, turn: f32, acceleration: f32) -> StepPlan {
-        let substeps = self.substeps.for_rotation(turn);
-        let substeps = self.fewest.map_or(substeps, |f| substeps.max(f));
-        // A target accelerating beyond 10 g is a violent frame (a kick's snap, or a capture's
-        // glitch): the links get extra solver sweeps to hold through it.
-        let demanding = substeps > DEMANDING_SUBSTEPS || acceleration > self.demanding_acceleration;
+        let for_turn = self.substeps.for_rotation(turn);
+        // A target turning fast or accelerating beyond 10 g is a violent frame (a kick's snap,
+        // or a capture's glitch): the links get extra solver sweeps to hold through it. The
+        // torque law's floor on substeps says nothing of violence.
+        let demanding = for_turn > DEMANDING_SUBSTEPS || acceleration > self.demanding_acceleration;
+        let substeps = self.fewest.map_or(for_turn, |f| for_turn.max(f));
         StepPlan { substeps, demanding }
     }
+}
+
+/// The substeps that keep a frame of `dt` seconds at or above [`TORQUE_MIN_STEP_RATE_HZ`]
+/// (4 at 120 fps, 8 at 60, 16 at 30).
+fn torque_min_substeps(dt: f64) -> usize {
+    // The small margin keeps 1/120 s × 480 Hz at 4, not 5 from rounding.
+    ((TORQUE_MIN_STEP_RATE_HZ * dt - 1e-6).ceil() as usize).clamp(1, MAX_SUBSTEPS)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::setup::{MAX_SUBSTEPS, SUBSTEP_ROTATION};
+    use crate::setup::SUBSTEP_ROTATION;
 
     #[test]
     fn adaptive_substeps_follow_the_turn() {
-        let rule = StepRule::with(Substeps::Adaptive, false, 1.0);
+        let rule = StepRule::with(Substeps::Adaptive, false, 1.0 / 120.0, 1.0);
         assert_eq!(rule.plan(0.0, 0.0), StepPlan { substeps: 1, demanding: false });
         assert_eq!(rule.plan(2.5 * SUBSTEP_ROTATION, 0.0).substeps, 3);
         assert_eq!(rule.plan(1000.0, 0.0).substeps, MAX_SUBSTEPS);
     }
 
     #[test]
-    fn torque_takes_its_fewest_only_with_adaptive_substeps() {
-        assert_eq!(StepRule::with(Substeps::Adaptive, true, 1.0).plan(0.0, 0.0).substeps, TORQUE_MIN_SUBSTEPS);
-        assert_eq!(StepRule::with(Substeps::Fixed(2), true, 1.0).plan(0.0, 0.0).substeps, 2);
-        assert_eq!(StepRule::with(Substeps::Adaptive, false, 1.0).plan(0.0, 0.0).substeps, 1);
+    fn torque_keeps_its_step_rate_only_with_adaptive_substeps() {
+        let torque = |dt: f64| StepRule::with(Substeps::Adaptive, true, dt, 1.0).plan(0.0, 0.0);
+        assert_eq!(torque(1.0 / 120.0).substeps, 4);
+        assert_eq!(torque(1.0 / 100.0).substeps, 5);
+        assert_eq!(torque(1.0 / 60.0).substeps, 8);
+        assert_eq!(torque(1.0 / 30.0), StepPlan { substeps: 16, demanding: false }, "a floor is not a violent frame");
+        assert_eq!(torque(1.0 / 480.0).substeps, 1);
+        assert_eq!(StepRule::with(Substeps::Fixed(2), true, 1.0 / 30.0, 1.0).plan(0.0, 0.0).substeps, 2);
+        assert_eq!(StepRule::with(Substeps::Adaptive, false, 1.0 / 30.0, 1.0).plan(0.0, 0.0).substeps, 1);
     }
 
     #[test]
     fn many_substeps_or_a_hard_acceleration_make_a_frame_demanding() {
-        let fixed = |k| StepRule::with(Substeps::Fixed(k), false, 1.0).plan(0.0, 0.0).demanding;
+        let fixed = |k| StepRule::with(Substeps::Fixed(k), false, 1.0 / 120.0, 1.0).plan(0.0, 0.0).demanding;
         assert!(!fixed(DEMANDING_SUBSTEPS));
         assert!(fixed(DEMANDING_SUBSTEPS + 1));
         // 10 g is 98.1 m/s², or 9810 units/s² when simulating in centimetres.
-        let centimetres = StepRule::with(Substeps::Fixed(1), false, 100.0);
+        let centimetres = StepRule::with(Substeps::Fixed(1), false, 1.0 / 120.0, 100.0);
         assert!(!centimetres.plan(0.0, 9000.0).demanding);
         assert!(centimetres.plan(0.0, 9900.0).demanding);
     }

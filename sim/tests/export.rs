@@ -10,12 +10,14 @@ use common::shared;
 
 use glam::DVec3;
 use mocapsim_bvh::{Bvh, Capture, CaptureOptions, Kinematics, PositionChannels, TPosePolicy};
-use mocapsim_sim::export::simulated_bvh;
-use mocapsim_sim::{BodyModel, PreparedCapture, Record, SimConfig, run};
+use mocapsim_sim::export::{ExportJoints, STRETCH_TOLERANCE_M, simulated_bvh, simulated_bvh_with};
+use mocapsim_sim::{BodyModel, ControllerKind, PreparedCapture, Record, SimConfig, run};
 use std::path::PathBuf;
 
+/// The rigid export keeps the original rig exactly (hierarchy, OFFSETs, channel order, frame
+/// time) and is as close to the run as the run's own joint defects let a rigid rig be.
 #[test]
-fn exported_motion_reproduces_the_simulated_positions() {
+fn a_rigid_export_keeps_the_rig_and_reproduces_the_simulated_positions() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../fixtures/bvh/141_02.bvh");
     let capture = Capture::load(path, CaptureOptions::default()).unwrap();
     let prepared = PreparedCapture::new(&capture);
@@ -25,7 +27,7 @@ fn exported_motion_reproduces_the_simulated_positions() {
         let uncontrolled = if model == BodyModel::Constrained { vec!["LeftHand".into()] } else { Vec::new() };
         let config = SimConfig { model, uncontrolled, ..SimConfig::default() };
         let out = run(&prepared, &config, Record { poses: true, ..Record::default() }).unwrap();
-        let exported = simulated_bvh(&capture, &prepared, &out).unwrap();
+        let exported = simulated_bvh_with(&capture, &prepared, &out, ExportJoints::Rigid).unwrap();
         let again = Bvh::parse(exported.to_bvh_string().as_bytes(), "exported").unwrap();
         assert_eq!(again.skeleton, capture.bvh.skeleton);
         assert_eq!(again.motion.frame_time(), capture.bvh.motion.frame_time());
@@ -49,6 +51,54 @@ fn exported_motion_reproduces_the_simulated_positions() {
             assert!(mm < 1.0, "{model:?}: {mm} mm");
         }
     }
+}
+
+/// The default (exact) export puts every joint within the tolerance of the run under every
+/// model and controller, the torque figure's opened links and the skeleton model's parted
+/// capsules included, by giving the joints the run moved off the rig translation channels; the
+/// hierarchy, names and rotation channel orders stay the original's.
+#[test]
+fn an_exact_export_reproduces_every_model_within_the_tolerance() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../fixtures/bvh/141_02.bvh");
+    let capture = Capture::load(path, CaptureOptions::default()).unwrap();
+    let prepared = PreparedCapture::new(&capture);
+    let runs = [
+        (BodyModel::Independent, ControllerKind::Pd),
+        (BodyModel::Skeleton, ControllerKind::Pd),
+        (BodyModel::Constrained, ControllerKind::Pd),
+        (BodyModel::Constrained, ControllerKind::Paper),
+        (BodyModel::Constrained, ControllerKind::Torque),
+    ];
+    let rotations = |j: &mocapsim_bvh::Joint| j.channels.iter().copied().filter(|c| c.is_rotation()).collect::<Vec<_>>();
+    let mut moved_by_torque = 0;
+    for (model, controller) in runs {
+        let config = SimConfig { model, controller, frames: Some([1, 60]), ..SimConfig::default() };
+        let out = run(&prepared, &config, Record { poses: true, ..Record::default() }).unwrap();
+        let exported = simulated_bvh(&capture, &prepared, &out).unwrap();
+        let again = Bvh::parse(exported.to_bvh_string().as_bytes(), "exported").unwrap();
+        let original = capture.bvh.skeleton.joints();
+        assert_eq!(again.skeleton.len(), original.len());
+        for (a, o) in again.skeleton.joints().iter().zip(original) {
+            assert_eq!((&a.name, a.parent, rotations(a)), (&o.name, o.parent, rotations(o)), "{model:?} {controller:?}");
+        }
+        let mm = farthest_from_the_run(&again, &out) * out.info.metres_per_unit * 1000.0;
+        assert!(mm <= STRETCH_TOLERANCE_M * 1000.0 + 1e-6, "{model:?} {controller:?}: {mm} mm");
+        // Measured: pd independent 0 moving joints, skeleton 14, constrained 0 (a CMU rig's
+        // links open by less than the tolerance: the export stays the original rig), paper 3,
+        // torque 16.
+        match (model, controller) {
+            (BodyModel::Constrained, ControllerKind::Pd) => assert_eq!(moving_joints(&again), 0, "pd's links stay within the tolerance"),
+            (_, ControllerKind::Torque) => moved_by_torque = moving_joints(&again),
+            _ => {}
+        }
+    }
+    // The torque figure's links carry its weight and open by millimetres: those joints move.
+    assert!(moved_by_torque > 0, "the torque run's opened links get translation channels");
+}
+
+/// Joints below the root that carry position channels.
+fn moving_joints(bvh: &Bvh) -> usize {
+    bvh.skeleton.joints().iter().filter(|j| j.parent.is_some() && j.channels.iter().any(|c| c.is_position())).count()
 }
 
 /// How far the joints of `bvh` (read under `auto`) are from the run's positions at worst.
@@ -203,13 +253,13 @@ fn an_export_is_readable_or_refused_never_nan() {
 /// Under the independent model the joints are free spheres: where one leaves its bone farther
 /// than the export's tolerance (jumping_jacks' spheres drift up to 2 mm along theirs), the
 /// joint is written with translation channels (zero OFFSET), and the export reproduces every
-/// joint within the tolerance; the constrained run of the same file keeps its rig.
+/// joint within the tolerance; the constrained run of the same file, whose links hold,
+/// keeps its rig but for a joint or two; a rigid export of the independent run keeps it too.
 #[test]
 fn independent_spheres_that_leave_their_bones_are_written_as_moving_joints() {
     let Some(path) = shared("cmu/variants/jumping_jacks_animdrawings_cmu1.bvh") else { return };
     let capture = Capture::load(&path, CaptureOptions::default()).unwrap();
     let prepared = PreparedCapture::new(&capture);
-    let moving = |bvh: &Bvh| bvh.skeleton.joints().iter().filter(|j| j.parent.is_some() && j.channels.iter().any(|c| c.is_position())).count();
     for model in [BodyModel::Independent, BodyModel::Constrained] {
         let config = SimConfig { model, frames: Some([0, 119]), ..SimConfig::default() };
         let out = run(&prepared, &config, Record { poses: true, ..Record::default() }).unwrap();
@@ -217,12 +267,14 @@ fn independent_spheres_that_leave_their_bones_are_written_as_moving_joints() {
         let again = Bvh::parse(exported.to_bvh_string().as_bytes(), "exported").unwrap();
         let worst = farthest_from_the_run(&again, &out);
         let mm = worst * out.info.metres_per_unit * 1000.0;
+        assert!(mm <= STRETCH_TOLERANCE_M * 1000.0 + 1e-6, "{model:?}: {mm} mm");
         if model == BodyModel::Independent {
-            assert!(moving(&again) > 0, "the drifting spheres get translation channels");
-            assert!(mm <= mocapsim_sim::export::STRETCH_TOLERANCE_M * 1000.0 + 1e-6, "{mm} mm");
+            assert!(moving_joints(&again) > 0, "the drifting spheres get translation channels");
+            let rigid = simulated_bvh_with(&capture, &prepared, &out, ExportJoints::Rigid).unwrap();
+            assert_eq!(moving_joints(&rigid), 0, "a rigid export keeps every OFFSET");
         } else {
-            assert_eq!(moving(&again), 0, "a linked skeleton keeps its OFFSETs");
-            assert!(mm < 1.0, "{mm} mm");
+            // Measured: 1 joint of 28 (the independent run: 1 too, the rigid export 0).
+            assert!(moving_joints(&again) <= 2, "links hold all but a joint or two on the rig: {} moving", moving_joints(&again));
         }
     }
 }

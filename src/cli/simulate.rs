@@ -8,12 +8,30 @@ use super::positions_csv::write_positions_csv;
 use super::sim_args::SimArgs;
 use mocapsim::output::{Overwrite, write_bytes, write_file};
 use mocapsim::plot::{LinePlot, Series};
-use mocapsim::sim::export::simulated_bvh;
+use mocapsim::sim::export::{ExportJoints, simulated_bvh_with};
 use mocapsim::sim::{ControllerKind, FloorSource, MetricsDoc, PreparedCapture, Record, RunOutput, SimConfig, SimulatedRun};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
+
+/// How an export writes joints off a rigid rig, on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ExportJointsArg {
+    /// Translation channels where a joint left its rig: within 0.5 mm of the run.
+    Exact,
+    /// Every OFFSET kept, rotations only.
+    Rigid,
+}
+
+impl From<ExportJointsArg> for ExportJoints {
+    fn from(a: ExportJointsArg) -> Self {
+        match a {
+            ExportJointsArg::Exact => ExportJoints::Exact,
+            ExportJointsArg::Rigid => ExportJoints::Rigid,
+        }
+    }
+}
 
 /// Arguments of `mocapsim simulate`.
 #[derive(Debug, clap::Args)]
@@ -39,6 +57,11 @@ pub struct SimulateArgs {
     /// name (a node per joint, one animation, a capsule per bone; metres, +Y up).
     #[arg(long, value_name = "result.bvh")]
     pub out: Option<PathBuf>,
+    /// How `--out` writes a joint the run moved off a rigid rig (a link that opened, a body
+    /// that left its bone): `exact` gives it a zero OFFSET and translation channels, so every
+    /// joint is within 0.5 mm of the run; `rigid` keeps every OFFSET and rotations only.
+    #[arg(long, value_enum, default_value = "exact", value_name = "HOW")]
+    pub export_joints: ExportJointsArg,
     /// Write the simulated joint positions per frame, in the layout of `mocapsim positions`.
     #[arg(long, value_name = "sim.csv")]
     pub positions_out: Option<PathBuf>,
@@ -314,7 +337,8 @@ pub fn run_simulate(args: SimulateArgs) -> Result<(), CliError> {
         write_file(path, overwrite, &inputs, |w| write_positions_csv(w, &prepared.names, frames))?;
     }
     if let Some(path) = &args.out {
-        let bvh = simulated_bvh(capture, prepared, out).map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
+        let bvh = simulated_bvh_with(capture, prepared, out, args.export_joints.into())
+            .map_err(|e| CliError::Failed(format!("{}: {e}", path.display())))?;
         match OutFormat::of(path) {
             OutFormat::Bvh => write_file(path, overwrite, &inputs, |w| mocapsim::bvh::write_bvh(&bvh, w))?,
             format => {

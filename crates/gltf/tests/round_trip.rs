@@ -6,59 +6,13 @@
 //! collection.
 
 mod common;
+#[path = "common/playback.rs"]
+mod playback;
+use playback::{read_tracks, world_positions};
 
-use glam::{DQuat, DVec3, Quat, Vec3};
 use gltf::animation::Interpolation;
-use gltf::animation::util::ReadOutputs;
 use mocapsim_bvh::{Capture, UpAxis};
 use mocapsim_gltf::{AxisConversion, GltfOptions, gltf_from_bvh};
-
-/// A node's transform as a reader sees it: rest values, overridden by sampled tracks.
-#[derive(Default)]
-struct Tracks {
-    translation: Option<(Vec<f32>, Vec<Vec3>)>,
-    rotation: Option<(Vec<f32>, Vec<Quat>)>,
-}
-
-/// The key interval holding `t` and the fraction of the way through it (LINEAR sampling).
-fn locate(times: &[f32], t: f32) -> (usize, usize, f64) {
-    let k = times.partition_point(|&x| x <= t).clamp(1, times.len()) - 1;
-    if k + 1 == times.len() {
-        return (k, k, 0.0);
-    }
-    let u = f64::from(t - times[k]) / f64::from(times[k + 1] - times[k]);
-    (k, k + 1, u.clamp(0.0, 1.0))
-}
-
-/// World positions of every node at time `t`, by composing local transforms from the roots.
-fn world_positions(doc: &gltf::Document, tracks: &[Tracks], t: f32) -> Vec<DVec3> {
-    let mut out = vec![DVec3::NAN; doc.nodes().len()];
-    let mut stack: Vec<(gltf::Node, DVec3, DQuat)> = doc.default_scene().unwrap().nodes().map(|n| (n, DVec3::ZERO, DQuat::IDENTITY)).collect();
-    while let Some((node, parent_p, parent_q)) = stack.pop() {
-        let (rest_t, rest_r, scale) = node.transform().decomposed();
-        assert_eq!(scale, [1.0; 3], "no node is scaled");
-        let tr = &tracks[node.index()];
-        let local_t = match &tr.translation {
-            Some((times, values)) => {
-                let (a, b, u) = locate(times, t);
-                values[a].as_dvec3().lerp(values[b].as_dvec3(), u)
-            }
-            None => Vec3::from(rest_t).as_dvec3(),
-        };
-        let local_r = match &tr.rotation {
-            Some((times, values)) => {
-                let (a, b, u) = locate(times, t);
-                values[a].as_dquat().slerp(values[b].as_dquat(), u)
-            }
-            None => Quat::from_array(rest_r).as_dquat(),
-        };
-        let p = parent_p + parent_q * local_t;
-        let q = parent_q * local_r;
-        out[node.index()] = p;
-        stack.extend(node.children().map(|c| (c, p, q)));
-    }
-    out
-}
 
 /// Exports `capture` with `opts`, reads the GLB back and checks every joint at every frame.
 fn check_round_trip(name: &str, capture: &Capture, opts: &GltfOptions) {
@@ -78,19 +32,11 @@ fn check_round_trip(name: &str, capture: &Capture, opts: &GltfOptions) {
     let roots: Vec<usize> = doc.default_scene().unwrap().nodes().map(|n| n.index()).collect();
     assert_eq!(roots, skeleton.roots().collect::<Vec<_>>());
 
-    let mut tracks: Vec<Tracks> = (0..skeleton.len()).map(|_| Tracks::default()).collect();
     let animation = doc.animations().next().expect("one animation");
     for channel in animation.channels() {
         assert_eq!(channel.sampler().interpolation(), Interpolation::Linear);
-        let reader = channel.reader(|_| Some(&blob));
-        let times: Vec<f32> = reader.read_inputs().unwrap().collect();
-        let node = channel.target().node().index();
-        match reader.read_outputs().unwrap() {
-            ReadOutputs::Translations(v) => tracks[node].translation = Some((times, v.map(Vec3::from).collect())),
-            ReadOutputs::Rotations(v) => tracks[node].rotation = Some((times, v.into_f32().map(Quat::from_array).collect())),
-            _ => panic!("{name}: only translation and rotation tracks are expected"),
-        }
     }
+    let tracks = read_tracks(doc, &blob);
     for i in skeleton.joint_indices() {
         assert!(tracks[i].rotation.is_some(), "{name}: joint {i} has a rotation track");
         let moves = skeleton.joint(i).parent.is_none() || kin.position_rule(i).is_some();
