@@ -4,14 +4,15 @@
 //! that. So this test imports with Blender's own importer (PyPI's `bpy`, through
 //! `scripts/blender_import.py`) and compares, frame by frame, every joint:
 //! - `simulate X --out x.bvh --positions-out x.csv`: Blender's reading of x.bvh is x.csv, the
-//!   simulated positions, within 1 mm (in the capture's real units), for the independent and
-//!   the constrained models and the `torque` controller (a figure moved by joint torques, whose
-//!   links open by millimetres under its weight: the export gives those joints translation
-//!   channels), and Blender reads each export as our parser does;
+//!   simulated positions, within 0.51 mm (the exact export's 0.5 mm, and rounding) in the
+//!   capture's real units, for the independent and the constrained models and the `torque`
+//!   controller (a figure moved by joint torques, whose links open by millimetres under its
+//!   weight: the export gives those joints translation channels), and Blender reads each export
+//!   as our parser does;
 //! - Blender's reading of the original X is ours (`positions --position-channels replace`, the
 //!   rule Blender's importer follows), within 1 mm;
 //! - `simulate X --model constrained --out x.glb --positions-out x.csv`: Blender's glTF importer
-//!   reads x.glb as the simulation within 1 mm (the glTF is built from the same BVH export),
+//!   reads x.glb as the simulation within 0.51 mm (the glTF is built from the same BVH export),
 //!   and within 1 mm of what its BVH importer reads from that export.
 //!
 //! It needs Blender: `scripts/install-blender.sh` puts bpy in `target/blender-venv` (or
@@ -34,8 +35,13 @@ const FRAMES: usize = 120;
 /// The bound on every joint of every frame, millimetres.
 const BOUND_MM: f64 = 1.0;
 
+/// The bound on Blender's reading of an export against the simulation: the exact export's
+/// tolerance (`mocapsim_sim::export::STRETCH_TOLERANCE_M`, 0.5 mm) and the readers' and the
+/// CSVs' rounding (Blender reads within 0.006 mm of our own parser), millimetres.
+const EXPORT_BOUND_MM: f64 = 0.51;
+
 /// Captures of the shared collection (relative to `../shared/data/bvh`) whose simulated export
-/// Blender reads within [`BOUND_MM`] of the simulation, for every model.
+/// Blender reads within [`EXPORT_BOUND_MM`] of the simulation, for every model.
 const PASSING: &[&str] = &[
     "cmu/01_01.bvh",
     "cmu/01_14.bvh",
@@ -310,8 +316,8 @@ fn blender_reads_our_exports_and_our_readings_of_captures() {
             assert!(tpose <= 1, "{what}: {} exported frames for {} simulated", exported_frames.len(), simulated_frames.len());
             let shift = tpose as isize - *simulated_frames.first().unwrap() as isize;
             let err = mm(largest_gap(&simulated, &blender, shift, &what));
-            if err > BOUND_MM {
-                failures.push(format!("{what}: Blender reads the export {err:.4} mm from the simulation (bound {BOUND_MM} mm)"));
+            if err > EXPORT_BOUND_MM {
+                failures.push(format!("{what}: Blender reads the export {err:.4} mm from the simulation (bound {EXPORT_BOUND_MM} mm)"));
             }
             // Whatever the export's own error, Blender and our parser read the same file.
             assert_eq!(ours.len(), blender.len(), "{what}: our reading and Blender's have different rows");
@@ -331,8 +337,8 @@ fn blender_reads_our_exports_and_our_readings_of_captures() {
             failures.push(format!("{} original: Blender reads it {err:.4} mm from our reading (bound {BOUND_MM} mm)", case.name));
         }
         let (sim_mm, readers_mm) = gltf_gaps(case);
-        if sim_mm > BOUND_MM {
-            failures.push(format!("{} glTF: Blender reads it {sim_mm:.4} mm from the simulation (bound {BOUND_MM} mm)", case.name));
+        if sim_mm > EXPORT_BOUND_MM {
+            failures.push(format!("{} glTF: Blender reads it {sim_mm:.4} mm from the simulation (bound {EXPORT_BOUND_MM} mm)", case.name));
         }
         if readers_mm > BOUND_MM {
             failures.push(format!("{} glTF: Blender's glTF and BVH readings differ by {readers_mm:.4} mm (bound {BOUND_MM} mm)", case.name));

@@ -107,6 +107,10 @@ fn exported_bvh_and_positions_round_trip_through_the_cli() {
     let o = mocapsim(["simulate", f.to_str().unwrap(), "--model", "skeleton", "--export-joints", "rigid", "--out", rigid.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(translating(&rigid), 1, "the root alone translates");
+    // The choice means nothing without an export: refused, naming the flag it needs.
+    let alone = mocapsim(["simulate", f.to_str().unwrap(), "--export-joints", "rigid"]);
+    assert_eq!(alone.status.code(), Some(2));
+    assert!(stderr(&alone).contains("--out"), "{}", stderr(&alone));
     let rigid_mm = worst_mm(&rigid);
     assert!(rigid_mm > exact && rigid_mm < 5.0, "rigid export within 5 mm: {rigid_mm} mm");
     // Never over the input, never over an existing file without --force.

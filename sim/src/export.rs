@@ -230,8 +230,10 @@ pub enum ExportJoints {
     /// place there gets a zero OFFSET and translation channels.
     #[default]
     Exact,
-    /// The original OFFSETs and rotation channels only (the root keeps its translation): a
-    /// clean rig, as far from the run as its links opened.
+    /// No joint made moving for the run's sake: every joint keeps its constant translation
+    /// (the file's OFFSET, or the constant value of position channels it had) as the OFFSET and
+    /// rotation channels only; a root with position channels and a floating joint keep theirs.
+    /// A clean rig, as far from the run as the run's joints left a rigid one.
     Rigid,
 }
 
@@ -274,15 +276,22 @@ pub fn simulated_bvh_with(capture: &Capture, prepared: &PreparedCapture, output:
     loop {
         let (bvh, off) = exported_motion(capture, prepared, output, &joint_of_entry, &rules)?;
         // Joints the run moved off the rig get translation channels, until every joint is
-        // where the run has it.
-        let stretched: Vec<usize> = (0..sk.len()).filter(|&e| matches!(rules[e], Some(Translation::Fixed(_))) && off[e] > tolerance).collect();
-        if joints == ExportJoints::Rigid || stretched.is_empty() {
+        // where the run has it. Only the topmost of them each pass: a joint is often off only
+        // because its parent is, and is within the tolerance once the parent is placed exactly.
+        let over: Vec<bool> = (0..sk.len()).map(|e| matches!(rules[e], Some(Translation::Fixed(_))) && off[e] > tolerance).collect();
+        let topmost: Vec<usize> = (0..sk.len()).filter(|&e| over[e] && !ancestors(sk, e).any(|a| over[a])).collect();
+        if joints == ExportJoints::Rigid || topmost.is_empty() {
             return Ok(bvh);
         }
-        for e in stretched {
+        for e in topmost {
             rules[e] = Some(Translation::Moving);
         }
     }
+}
+
+/// The entries above `e`, its parent first.
+fn ancestors(sk: &Skeleton, e: usize) -> impl Iterator<Item = usize> + '_ {
+    std::iter::successors(sk.joint(e).parent, |&p| sk.joint(p).parent)
 }
 
 /// Under [`ExportJoints::Exact`], a joint the export's rotations place farther than this from
@@ -305,7 +314,9 @@ fn exported_motion(
     let joints = prepared.joint_count();
     let new_sk = exported_skeleton(sk, rules)?;
     // Bodies that start at each joint (their orientations are its rotation's prior), and the
-    // child joints whose bones its rotation must aim (not zero-length, not floating).
+    // child joints whose bones its rotation must aim (not zero-length, not floating). A child
+    // the export writes as moving is aimed at too: its own position is exact either way, and
+    // the rotation keeps its bone pointing at it, as an editor shows the rig.
     let mut based: Vec<Vec<usize>> = vec![Vec::new(); joints];
     for (b, pose) in output.poses[0].iter().enumerate() {
         if let Some(base) = pose.base {

@@ -10,7 +10,8 @@ pub const DEMANDING_ACCELERATION: f32 = 98.1;
 /// second: its links and ground contacts carry the figure's weight, which two sweeps a 120 fps
 /// frame do not hold (on 02_01, 1–2 substeps let a stance foot's links part by 7 cm; 4 keep
 /// them within 3 mm). A rate, not a count per frame: a 30 fps capture takes 16 substeps a frame
-/// (with 4, `animdrawings_fair1_dab`'s torque figure diverged at frame 30).
+/// (with 4, `animdrawings_fair1_dab`'s torque figure diverged at frame 30). Only with adaptive
+/// substeps: `--substeps N` takes N, and [`MAX_SUBSTEPS`] caps it below 15 fps.
 pub const TORQUE_MIN_STEP_RATE_HZ: f64 = 480.0;
 
 /// Frames needing more than this many substeps get extra solver sweeps too.
@@ -65,8 +66,12 @@ impl StepRule {
 /// The substeps that keep a frame of `dt` seconds at or above [`TORQUE_MIN_STEP_RATE_HZ`]
 /// (4 at 120 fps, 8 at 60, 16 at 30).
 fn torque_min_substeps(dt: f64) -> usize {
-    // The small margin keeps 1/120 s × 480 Hz at 4, not 5 from rounding.
-    ((TORQUE_MIN_STEP_RATE_HZ * dt - 1e-6).ceil() as usize).clamp(1, MAX_SUBSTEPS)
+    // Frame times are written rounded (0.0166667 for 1/60 s gives 8.000016): a count within
+    // 0.1 % of a whole number is that number, not the next.
+    let exact = TORQUE_MIN_STEP_RATE_HZ * dt;
+    let nearest = exact.round();
+    let count = if (exact - nearest).abs() <= 1e-3 * nearest { nearest } else { exact.ceil() };
+    (count as usize).clamp(1, MAX_SUBSTEPS)
 }
 
 #[cfg(test)]
@@ -88,6 +93,14 @@ mod tests {
         assert_eq!(torque(1.0 / 120.0).substeps, 4);
         assert_eq!(torque(1.0 / 100.0).substeps, 5);
         assert_eq!(torque(1.0 / 60.0).substeps, 8);
+        // Frame times as files write them.
+        assert_eq!(torque(0.0166667).substeps, 8);
+        assert_eq!(torque(0.016667).substeps, 8);
+        assert_eq!(torque(0.0083333).substeps, 4);
+        assert_eq!(torque(0.0083334).substeps, 4);
+        assert_eq!(torque(0.041667).substeps, 20);
+        assert_eq!(torque(0.01).substeps, 5);
+        assert_eq!(torque(0.011).substeps, 6, "5.28 is not near a whole number: rounded up");
         assert_eq!(torque(1.0 / 30.0), StepPlan { substeps: 16, demanding: false }, "a floor is not a violent frame");
         assert_eq!(torque(1.0 / 480.0).substeps, 1);
         assert_eq!(StepRule::with(Substeps::Fixed(2), true, 1.0 / 30.0, 1.0).plan(0.0, 0.0).substeps, 2);

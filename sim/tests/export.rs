@@ -83,9 +83,15 @@ fn an_exact_export_reproduces_every_model_within_the_tolerance() {
         }
         let mm = farthest_from_the_run(&again, &out) * out.info.metres_per_unit * 1000.0;
         assert!(mm <= STRETCH_TOLERANCE_M * 1000.0 + 1e-6, "{model:?} {controller:?}: {mm} mm");
-        // Measured: pd independent 0 moving joints, skeleton 14, constrained 0 (a CMU rig's
+        // A T-pose frame 0 is the capture's own (frames 1..=60 simulated, 0 dropped as T-pose).
+        let (tpose, original) = (Kinematics::new(&again, PositionChannels::Replace).pose(0), capture.kinematics().pose(0));
+        for e in again.skeleton.joint_indices() {
+            let (a, b) = (tpose.positions[e], original.positions[e]);
+            assert!(a.distance(b) < 1e-9, "{model:?} {controller:?}: T-pose frame, {}", again.skeleton.joint(e).name);
+        }
+        // Measured: pd independent 0 moving joints, skeleton 9, constrained 0 (a CMU rig's
         // links open by less than the tolerance: the export stays the original rig), paper 3,
-        // torque 16.
+        // torque 6.
         match (model, controller) {
             (BodyModel::Constrained, ControllerKind::Pd) => assert_eq!(moving_joints(&again), 0, "pd's links stay within the tolerance"),
             (_, ControllerKind::Torque) => moved_by_torque = moving_joints(&again),
@@ -94,6 +100,25 @@ fn an_exact_export_reproduces_every_model_within_the_tolerance() {
     }
     // The torque figure's links carry its weight and open by millimetres: those joints move.
     assert!(moved_by_torque > 0, "the torque run's opened links get translation channels");
+}
+
+/// A root without position channels (bvhio's file turns its root in place) that the torque
+/// figure moves off its OFFSET is written as moving too: zero OFFSET, translation channels, and
+/// the export within the tolerance of the run.
+#[test]
+fn a_root_without_position_channels_that_the_run_moves_gets_them() {
+    let Some(path) = shared("other/bvhio_root_rotation_only.bvh") else { return };
+    let capture = Capture::load(&path, CaptureOptions::default()).unwrap();
+    assert!(!capture.bvh.skeleton.joint(0).channels.iter().any(|c| c.is_position()), "the file's root only turns");
+    let prepared = PreparedCapture::new(&capture);
+    let config = SimConfig { controller: ControllerKind::Torque, frames: Some([0, 119]), ..SimConfig::default() };
+    let out = run(&prepared, &config, Record { poses: true, ..Record::default() }).unwrap();
+    let again = Bvh::parse(simulated_bvh(&capture, &prepared, &out).unwrap().to_bvh_string().as_bytes(), "exported").unwrap();
+    let root = again.skeleton.joint(0);
+    assert_eq!(root.offset, DVec3::ZERO);
+    assert_eq!(root.channels.iter().filter(|c| c.is_position()).count(), 3, "{:?}", root.channels);
+    let mm = farthest_from_the_run(&again, &out) * out.info.metres_per_unit * 1000.0;
+    assert!(mm <= STRETCH_TOLERANCE_M * 1000.0 + 1e-6, "{mm} mm");
 }
 
 /// Joints below the root that carry position channels.
@@ -176,11 +201,9 @@ fn export_reads_the_same_both_ways(path: &std::path::Path, model: BodyModel, fra
             worst = worst.max(pose.positions[e].distance(simulated[j]));
         }
     }
-    // Within a millimetre, but for rigs whose joints have several children at non-zero
-    // offsets: the simulation turns those children's bones apart, one rotation cannot follow
-    // them all (mass_walk's `*_RIGMESH` helper joints leave 1.8 mm on Spine_RIGMESH).
+    // Within the exact export's tolerance (joints it cannot place with rotations translate).
     let mm = worst * out.info.metres_per_unit * 1000.0;
-    assert!(mm < 2.0, "{name} {model:?}: the export is {mm} mm from the simulation");
+    assert!(mm <= STRETCH_TOLERANCE_M * 1000.0 + 1e-6, "{name} {model:?}: the export is {mm} mm from the simulation");
     largest_gap(&read_as(&capture.bvh, PositionChannels::Replace), &read_as(&capture.bvh, PositionChannels::Add))
 }
 

@@ -20,7 +20,7 @@ use std::time::Instant;
 pub enum ExportJointsArg {
     /// Translation channels where a joint left its rig: within 0.5 mm of the run.
     Exact,
-    /// Every OFFSET kept, rotations only.
+    /// The rig's constant translations kept, rotations only (below the root).
     Rigid,
 }
 
@@ -59,8 +59,9 @@ pub struct SimulateArgs {
     pub out: Option<PathBuf>,
     /// How `--out` writes a joint the run moved off a rigid rig (a link that opened, a body
     /// that left its bone): `exact` gives it a zero OFFSET and translation channels, so every
-    /// joint is within 0.5 mm of the run; `rigid` keeps every OFFSET and rotations only.
-    #[arg(long, value_enum, default_value = "exact", value_name = "HOW")]
+    /// joint is within 0.5 mm of the run; `rigid` keeps the rig's constant translations and
+    /// writes rotations only below the root (and floating joints).
+    #[arg(long, value_enum, default_value = "exact", value_name = "HOW", requires = "out")]
     pub export_joints: ExportJointsArg,
     /// Write the simulated joint positions per frame, in the layout of `mocapsim positions`.
     #[arg(long, value_name = "sim.csv")]
