@@ -27,6 +27,14 @@ pub const LINK_MOTOR_GAIN: f32 = 2.0;
 /// The ground contact's spring frequency under the `torque` law (Hz).
 pub const TORQUE_GROUND_FREQUENCY: f32 = 300.0;
 
+/// The ground contact spring's damping ratio under the `torque` law (critical; Rapier's
+/// default, 10, lets a loaded foot chatter on its 300 Hz spring).
+pub const TORQUE_GROUND_DAMPING_RATIO: f32 = 1.0;
+
+/// Stabilization (position-correcting) sweeps per substep under the `torque` law, whose links
+/// and contacts carry the weight (Rapier's default is 1).
+pub const TORQUE_STABILIZATION_ITERATIONS: usize = 2;
+
 /// A body's initial pose and velocity.
 #[derive(Debug, Clone, Copy)]
 pub struct InitialBody {
@@ -118,6 +126,12 @@ impl SkeletonWorld {
             // within a millimetre.
             params.static_contact_softness.natural_frequency = TORQUE_GROUND_FREQUENCY;
             params.contact_softness.natural_frequency = TORQUE_GROUND_FREQUENCY;
+            // A critically damped ground spring and a second stabilization sweep per substep:
+            // measured on 02_01, penetration 1.08 → 0.67 mm, residual 5.2 → 4.7 % of the weight,
+            // foot skating 4.7 → 3.5 mm per frame (docs/results.md, section 6).
+            params.static_contact_softness.damping_ratio = TORQUE_GROUND_DAMPING_RATIO;
+            params.contact_softness.damping_ratio = TORQUE_GROUND_DAMPING_RATIO;
+            params.num_internal_stabilization_iterations = TORQUE_STABILIZATION_ITERATIONS;
         }
         let mut physics = PhysicsWorld { gravity: -up * setup.gravity as f32, integration_parameters: params, ..PhysicsWorld::default() };
         let mut handles = Vec::with_capacity(plan.bodies.len());
