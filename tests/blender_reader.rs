@@ -13,7 +13,9 @@
 //!   rule Blender's importer follows), within 1 mm;
 //! - `simulate X --model constrained --out x.glb --positions-out x.csv`: Blender's glTF importer
 //!   reads x.glb as the simulation within 0.51 mm (the glTF is built from the same BVH export),
-//!   and within 1 mm of what its BVH importer reads from that export.
+//!   and within 1 mm of what its BVH importer reads from that export; and the Khronos glTF
+//!   validator reports no error and no warning on it (skipped where the validator is not
+//!   installed, unless `MOCAPSIM_REQUIRE_GLTF_VALIDATOR=1`).
 //!
 //! It needs Blender: `scripts/install-blender.sh` puts bpy in `target/blender-venv` (or
 //! `$MOCAPSIM_BLENDER_VENV`). Without it the test says so and passes, unless
@@ -300,6 +302,8 @@ fn blender_reads_our_exports_and_our_readings_of_captures() {
     let o = Command::new(&python).arg(root().join("scripts/blender_import.py")).arg("--batch").arg(&jobs).output().unwrap();
     assert!(o.status.success(), "Blender's import failed:\n{}\n{}", stdout(&o), stderr(&o));
 
+    // Every capture's .glb passes the Khronos validator too (when installed; CI requires it).
+    let validator = gltf_validator();
     let mut failures = Vec::new();
     eprintln!("max error, mm: Blender's reading of the export against the simulation (and against ours), and of the capture against ours");
     eprintln!("{:<52} {:>22} {:>22} {:>22} {:>10} {:>22}", "capture", "independent", "constrained", "torque", "original", "glTF (vs Blender's BVH)");
@@ -335,6 +339,9 @@ fn blender_reads_our_exports_and_our_readings_of_captures() {
         let err = mm(largest_gap(&ours, &blender, 0, &format!("{} original", case.name)));
         if err > BOUND_MM {
             failures.push(format!("{} original: Blender reads it {err:.4} mm from our reading (bound {BOUND_MM} mm)", case.name));
+        }
+        if let Some(v) = &validator {
+            assert_gltf_valid(v, &case.gltf.glb);
         }
         let (sim_mm, readers_mm) = gltf_gaps(case);
         if sim_mm > EXPORT_BOUND_MM {

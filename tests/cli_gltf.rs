@@ -8,39 +8,11 @@
 mod common;
 #[path = "../crates/gltf/tests/common/playback.rs"]
 mod playback;
-use common::{fixture, mocapsim, root, stderr};
+use common::{assert_gltf_valid, fixture, gltf_validator, mocapsim, stderr};
 use glam::DVec3;
 use mocapsim::bvh::UpAxis;
 use mocapsim::gltf::AxisConversion;
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
-use std::process::Command;
-
-/// The validator's folder, as `scripts/install-gltf-validator.sh` installs it, or `None`.
-fn validator() -> Option<PathBuf> {
-    let dir = std::env::var_os("MOCAPSIM_GLTF_VALIDATOR_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target/gltf-validator"));
-    let ok = Command::new("node").arg("--version").output().is_ok_and(|o| o.status.success())
-        && dir.join("node_modules/gltf-validator/package.json").is_file();
-    if !ok {
-        assert!(
-            std::env::var("MOCAPSIM_REQUIRE_GLTF_VALIDATOR").map_or(true, |v| v != "1"),
-            "MOCAPSIM_REQUIRE_GLTF_VALIDATOR=1 but the validator is not installed in {}",
-            dir.display()
-        );
-        eprintln!("skipping the glTF validator: not installed in {} (scripts/install-gltf-validator.sh)", dir.display());
-        return None;
-    }
-    Some(dir)
-}
-
-fn assert_valid(dir: &Path, file: &Path) {
-    let script = root().join("crates/gltf/tests/validate.mjs");
-    let out = Command::new("node").arg(script).arg(dir).arg(file).output().unwrap();
-    let text = String::from_utf8_lossy(&out.stdout);
-    let report: serde_json::Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text}"));
-    assert_eq!(report["issues"]["numErrors"], 0, "{text}");
-    assert_eq!(report["issues"]["numWarnings"], 0, "{text}");
-}
 
 #[test]
 fn simulate_writes_glb_and_gltf_that_the_validator_accepts() {
@@ -62,9 +34,9 @@ fn simulate_writes_glb_and_gltf_that_the_validator_accepts() {
     // Frames 1..=60 simulated: 60 keys from t = 0 over 59 frame times of 1/60 s.
     assert_eq!(times["count"], 60);
     assert!((times["max"][0].as_f64().unwrap() - 59.0 / 60.0).abs() < 1e-3, "{times}");
-    if let Some(v) = validator() {
-        assert_valid(&v, &glb);
-        assert_valid(&v, &gltf);
+    if let Some(v) = gltf_validator() {
+        assert_gltf_valid(&v, &glb);
+        assert_gltf_valid(&v, &gltf);
     }
 }
 
@@ -121,7 +93,7 @@ fn a_torque_export_plays_back_where_the_simulation_is() {
     assert_eq!(compared, 60 * 31, "every joint of every simulated frame");
     eprintln!("played back within {:.4} mm", worst * 1000.0);
     assert!(worst <= 1e-3, "played back {:.3} mm from the simulation", worst * 1000.0);
-    if let Some(v) = validator() {
-        assert_valid(&v, &glb);
+    if let Some(v) = gltf_validator() {
+        assert_gltf_valid(&v, &glb);
     }
 }

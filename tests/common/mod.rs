@@ -50,3 +50,30 @@ pub fn stderr(o: &Output) -> String {
 pub fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).expect("JSON file written")).expect("valid JSON")
 }
+
+/// The validator's folder, as `scripts/install-gltf-validator.sh` installs it, or `None`.
+pub fn gltf_validator() -> Option<PathBuf> {
+    let dir = std::env::var_os("MOCAPSIM_GLTF_VALIDATOR_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target/gltf-validator"));
+    let ok = Command::new("node").arg("--version").output().is_ok_and(|o| o.status.success())
+        && dir.join("node_modules/gltf-validator/package.json").is_file();
+    if !ok {
+        assert!(
+            std::env::var("MOCAPSIM_REQUIRE_GLTF_VALIDATOR").map_or(true, |v| v != "1"),
+            "MOCAPSIM_REQUIRE_GLTF_VALIDATOR=1 but the validator is not installed in {}",
+            dir.display()
+        );
+        eprintln!("skipping the glTF validator: not installed in {} (scripts/install-gltf-validator.sh)", dir.display());
+        return None;
+    }
+    Some(dir)
+}
+
+/// Asserts that the Khronos validator in `dir` reports no error and no warning on `file`.
+pub fn assert_gltf_valid(dir: &Path, file: &Path) {
+    let script = root().join("crates/gltf/tests/validate.mjs");
+    let out = Command::new("node").arg(script).arg(dir).arg(file).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    let report: serde_json::Value = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{e}: {text}"));
+    assert_eq!(report["issues"]["numErrors"], 0, "{text}");
+    assert_eq!(report["issues"]["numWarnings"], 0, "{text}");
+}
