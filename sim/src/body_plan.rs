@@ -62,6 +62,15 @@ pub enum BodyShape {
     },
 }
 
+impl BodyShape {
+    /// The sphere's or the capsule's radius (a compound's branches share it).
+    pub fn radius(&self) -> f32 {
+        match *self {
+            BodyShape::Sphere { radius } | BodyShape::Capsule { radius, .. } => radius,
+        }
+    }
+}
+
 /// A further bone of a compound body: a capsule from the body's base joint to `joint`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Branch {

@@ -35,7 +35,7 @@
 use crate::prepared::PreparedCapture;
 use crate::run::RunOutput;
 use glam::{DMat3, DQuat, DVec3, EulerRot};
-use mocapsim_bvh::{Axis, Bvh, Capture, Channel, Joint, Motion, Skeleton, channel_rotation};
+use mocapsim_bvh::{Axis, Bvh, Capture, Channel, Joint, Kinematics, Motion, Skeleton, channel_rotation};
 use rapier3d::na;
 
 /// Why a simulated run cannot be exported.
@@ -272,9 +272,10 @@ pub fn simulated_bvh_with(capture: &Capture, prepared: &PreparedCapture, output:
             })
         })
         .collect();
+    let exporter = Exporter::new(capture, prepared, output, joint_of_entry);
     let tolerance = STRETCH_TOLERANCE_M / output.info.metres_per_unit;
     loop {
-        let (bvh, off) = exported_motion(capture, prepared, output, &joint_of_entry, &rules)?;
+        let (bvh, off) = exporter.motion(&rules)?;
         // Joints the run moved off the rig get translation channels, until every joint is
         // where the run has it. Only the topmost of them each pass: a joint is often off only
         // because its parent is, and is within the tolerance once the parent is placed exactly.
@@ -299,109 +300,125 @@ fn ancestors(sk: &Skeleton, e: usize) -> impl Iterator<Item = usize> + '_ {
 /// rotation could not fit all of a joint's children) is written with translation channels.
 pub const STRETCH_TOLERANCE_M: f64 = 5e-4;
 
-/// The export under `rules`, and how far each joint entry of the written file lands from
-/// the run's position for it at worst (file units; zero for End Sites).
-fn exported_motion(
-    capture: &Capture,
-    prepared: &PreparedCapture,
-    output: &RunOutput,
-    joint_of_entry: &[Option<usize>],
-    rules: &[Option<Translation>],
-) -> Result<(Bvh, Vec<f64>), ExportError> {
-    let bvh = &capture.bvh;
-    let sk = &bvh.skeleton;
-    let kin = capture.kinematics();
-    let joints = prepared.joint_count();
-    let new_sk = exported_skeleton(sk, rules)?;
-    // Bodies that start at each joint (their orientations are its rotation's prior), and the
-    // child joints whose bones its rotation must aim (not zero-length, not floating). A child
-    // the export writes as moving is aimed at too: its own position is exact either way, and
-    // the rotation keeps its bone pointing at it, as an editor shows the rig.
-    let mut based: Vec<Vec<usize>> = vec![Vec::new(); joints];
-    for (b, pose) in output.poses[0].iter().enumerate() {
-        if let Some(base) = pose.base {
-            based[base].push(b);
+/// What every pass of an export reads, prepared once: the run, the capture's kinematics, and
+/// which bodies and bones each joint's rotation follows.
+struct Exporter<'a> {
+    capture: &'a Capture,
+    prepared: &'a PreparedCapture,
+    output: &'a RunOutput,
+    kin: Kinematics<'a>,
+    /// The run's joint index of each entry of the capture's skeleton (`None` for End Sites).
+    joint_of_entry: Vec<Option<usize>>,
+    /// Per joint, the bodies that start at it (their orientations are its rotation's prior).
+    based: Vec<Vec<usize>>,
+    /// Per joint, the child joints whose bones its rotation must aim (not zero-length, not
+    /// floating). A child the export writes as moving is aimed at too: its own position is
+    /// exact either way, and the rotation keeps its bone pointing at it, as an editor shows
+    /// the rig.
+    aimed: Vec<Vec<usize>>,
+}
+
+impl<'a> Exporter<'a> {
+    /// The exporter of the run `output` on `prepared`, for `capture`'s skeleton.
+    fn new(capture: &'a Capture, prepared: &'a PreparedCapture, output: &'a RunOutput, joint_of_entry: Vec<Option<usize>>) -> Self {
+        let joints = prepared.joint_count();
+        let mut based: Vec<Vec<usize>> = vec![Vec::new(); joints];
+        for (b, pose) in output.poses[0].iter().enumerate() {
+            if let Some(base) = pose.base {
+                based[base].push(b);
+            }
         }
-    }
-    let mut aimed: Vec<Vec<usize>> = vec![Vec::new(); joints];
-    for c in 0..joints {
-        if let Some(p) = prepared.parent[c].filter(|_| !prepared.floating[c] && prepared.bone_offset[c].length_squared() > 0.0) {
-            aimed[p].push(c);
+        let mut aimed: Vec<Vec<usize>> = vec![Vec::new(); joints];
+        for c in 0..joints {
+            if let Some(p) = prepared.parent[c].filter(|_| !prepared.floating[c] && prepared.bone_offset[c].length_squared() > 0.0) {
+                aimed[p].push(c);
+            }
         }
+        Exporter { capture, prepared, output, kin: capture.kinematics(), joint_of_entry, based, aimed }
     }
-    let rotation_values = |joint: &Joint, row: &[f64]| -> Vec<f64> {
-        joint.channels.iter().zip(&row[joint.channel_columns()]).filter(|(c, _)| c.is_rotation()).map(|(_, v)| *v).collect()
-    };
-    let mut values: Vec<f64> = Vec::with_capacity((output.frames.len() + 1) * new_sk.channel_count());
-    let mut locals: Vec<(DVec3, Vec<f64>)> = vec![(DVec3::ZERO, Vec::new()); sk.len()];
-    let prepend_tpose = capture.tpose_dropped() && output.frames.first() == Some(&capture.first_frame);
-    if prepend_tpose {
-        // The capture's own T-pose frame, its translations read under the capture's rule.
-        let row = bvh.motion.frame(0);
-        for (e, joint) in sk.joints().iter().enumerate() {
-            locals[e] = (kin.local_transform(e, row).0, rotation_values(joint, row));
-        }
-        exported_row(&new_sk, &locals, &mut values);
-    }
-    let mut world_rot = vec![DQuat::IDENTITY; sk.len()];
-    let mut world_pos = vec![DVec3::ZERO; sk.len()];
-    let mut off = vec![0.0f64; sk.len()];
-    for (k, &frame) in output.frames.iter().enumerate() {
-        let original = bvh.motion.frame(frame);
-        let sim_pos = &output.positions[k];
-        let poses = &output.poses[k];
-        for (e, joint) in sk.joints().iter().enumerate() {
-            let (parent_pos, parent_rot) = match joint.parent {
-                Some(p) => (world_pos[p], world_rot[p]),
-                None => (DVec3::ZERO, DQuat::IDENTITY),
-            };
-            let (Some(j), Some(rule)) = (joint_of_entry[e], rules[e]) else {
-                // End Sites: fixed offsets on their joint.
-                world_pos[e] = parent_pos + parent_rot * joint.offset;
-                world_rot[e] = parent_rot;
-                continue;
-            };
-            // Translation: the simulated position when the joint moves, else its constant one.
-            let translation = match rule {
-                Translation::Moving => parent_rot.inverse() * (sim_pos[j] - parent_pos),
-                Translation::Fixed(t) => t,
-            };
-            let position = parent_pos + parent_rot * translation;
-            let (_, r_orig) = kin.local_transform(e, original);
-            let prior_bodies: Vec<DQuat> = based[j].iter().map(|&b| poses[b].rotation).collect();
-            let prior = mean_rotation(&prior_bodies).unwrap_or(parent_rot * r_orig);
-            let bones: Vec<(DVec3, DVec3)> = aimed[j].iter().map(|&c| (prepared.bone_offset[c], sim_pos[c] - position)).collect();
-            let rotation = match bones.as_slice() {
-                [] => prior,
-                [(rest, target)] => swing(prior * *rest, *target) * prior,
-                many => kabsch(many).unwrap_or_else(|| swing(prior * many[0].0, many[0].1) * prior),
-            };
-            let local = (parent_rot.inverse() * rotation).normalize();
-            let rot_axes: Vec<Axis> = joint.channels.iter().filter(|c| c.is_rotation()).map(|c| c.axis()).collect();
-            let angles = rotation_angles(&rot_axes, local, &rotation_values(joint, original));
-            // What a reader composes from the written angles (exactly `rotation` with three
-            // rotation channels), so that children are placed from the same frame.
-            let written = angles.iter().zip(&rot_axes).fold(DQuat::IDENTITY, |q, (a, axis)| q * channel_rotation(Channel::Rotation(*axis), *a));
-            world_pos[e] = position;
-            world_rot[e] = (parent_rot * written).normalize();
-            off[e] = off[e].max(position.distance(sim_pos[j]));
-            locals[e] = (translation, angles);
-        }
-        exported_row(&new_sk, &locals, &mut values);
-    }
-    // Poses far beyond any figure's size (the fuzz target's 10¹⁴⁶-unit captures) can leave an
-    // angle undefined: say so rather than write a `NaN` no reader parses.
-    let channels = new_sk.channel_count().max(1);
-    if let Some(i) = values.iter().position(|v| !v.is_finite()) {
-        // Row 0 is the file's own T-pose frame 0 when it is written back.
-        let frame = match (i / channels).checked_sub(usize::from(prepend_tpose)) {
-            None => 0,
-            Some(row) => output.frames.get(row).copied().unwrap_or(capture.first_frame),
+
+    /// The export under `rules`, and how far each joint entry of the written file lands from
+    /// the run's position for it at worst (file units; zero for End Sites).
+    fn motion(&self, rules: &[Option<Translation>]) -> Result<(Bvh, Vec<f64>), ExportError> {
+        let Exporter { capture, prepared, output, kin, joint_of_entry, based, aimed } = self;
+        let bvh = &capture.bvh;
+        let sk = &bvh.skeleton;
+        let new_sk = exported_skeleton(sk, rules)?;
+        let rotation_values = |joint: &Joint, row: &[f64]| -> Vec<f64> {
+            joint.channels.iter().zip(&row[joint.channel_columns()]).filter(|(c, _)| c.is_rotation()).map(|(_, v)| *v).collect()
         };
-        return Err(ExportError::NotFinite { frame });
+        let mut values: Vec<f64> = Vec::with_capacity((output.frames.len() + 1) * new_sk.channel_count());
+        let mut locals: Vec<(DVec3, Vec<f64>)> = vec![(DVec3::ZERO, Vec::new()); sk.len()];
+        let prepend_tpose = capture.tpose_dropped() && output.frames.first() == Some(&capture.first_frame);
+        if prepend_tpose {
+            // The capture's own T-pose frame, its translations read under the capture's rule.
+            let row = bvh.motion.frame(0);
+            for (e, joint) in sk.joints().iter().enumerate() {
+                locals[e] = (kin.local_transform(e, row).0, rotation_values(joint, row));
+            }
+            exported_row(&new_sk, &locals, &mut values);
+        }
+        let mut world_rot = vec![DQuat::IDENTITY; sk.len()];
+        let mut world_pos = vec![DVec3::ZERO; sk.len()];
+        let mut off = vec![0.0f64; sk.len()];
+        for (k, &frame) in output.frames.iter().enumerate() {
+            let original = bvh.motion.frame(frame);
+            let sim_pos = &output.positions[k];
+            let poses = &output.poses[k];
+            for (e, joint) in sk.joints().iter().enumerate() {
+                let (parent_pos, parent_rot) = match joint.parent {
+                    Some(p) => (world_pos[p], world_rot[p]),
+                    None => (DVec3::ZERO, DQuat::IDENTITY),
+                };
+                let (Some(j), Some(rule)) = (joint_of_entry[e], rules[e]) else {
+                    // End Sites: fixed offsets on their joint.
+                    world_pos[e] = parent_pos + parent_rot * joint.offset;
+                    world_rot[e] = parent_rot;
+                    continue;
+                };
+                // Translation: the simulated position when the joint moves, else its constant one.
+                let translation = match rule {
+                    Translation::Moving => parent_rot.inverse() * (sim_pos[j] - parent_pos),
+                    Translation::Fixed(t) => t,
+                };
+                let position = parent_pos + parent_rot * translation;
+                let (_, r_orig) = kin.local_transform(e, original);
+                let prior_bodies: Vec<DQuat> = based[j].iter().map(|&b| poses[b].rotation).collect();
+                let prior = mean_rotation(&prior_bodies).unwrap_or(parent_rot * r_orig);
+                let bones: Vec<(DVec3, DVec3)> = aimed[j].iter().map(|&c| (prepared.bone_offset[c], sim_pos[c] - position)).collect();
+                let rotation = match bones.as_slice() {
+                    [] => prior,
+                    [(rest, target)] => swing(prior * *rest, *target) * prior,
+                    many => kabsch(many).unwrap_or_else(|| swing(prior * many[0].0, many[0].1) * prior),
+                };
+                let local = (parent_rot.inverse() * rotation).normalize();
+                let rot_axes: Vec<Axis> = joint.channels.iter().filter(|c| c.is_rotation()).map(|c| c.axis()).collect();
+                let angles = rotation_angles(&rot_axes, local, &rotation_values(joint, original));
+                // What a reader composes from the written angles (exactly `rotation` with three
+                // rotation channels), so that children are placed from the same frame.
+                let written = angles.iter().zip(&rot_axes).fold(DQuat::IDENTITY, |q, (a, axis)| q * channel_rotation(Channel::Rotation(*axis), *a));
+                world_pos[e] = position;
+                world_rot[e] = (parent_rot * written).normalize();
+                off[e] = off[e].max(position.distance(sim_pos[j]));
+                locals[e] = (translation, angles);
+            }
+            exported_row(&new_sk, &locals, &mut values);
+        }
+        // Poses far beyond any figure's size (the fuzz target's 10¹⁴⁶-unit captures) can leave an
+        // angle undefined: say so rather than write a `NaN` no reader parses.
+        let channels = new_sk.channel_count().max(1);
+        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+            // Row 0 is the file's own T-pose frame 0 when it is written back.
+            let frame = match (i / channels).checked_sub(usize::from(prepend_tpose)) {
+                None => 0,
+                Some(row) => output.frames.get(row).copied().unwrap_or(capture.first_frame),
+            };
+            return Err(ExportError::NotFinite { frame });
+        }
+        let motion =
+            Motion::new(bvh.motion.frame_time(), new_sk.channel_count(), values).ok_or_else(|| ExportError::Mismatch("channel count".into()))?;
+        Ok((Bvh { skeleton: new_sk, motion }, off))
     }
-    let motion = Motion::new(bvh.motion.frame_time(), new_sk.channel_count(), values).ok_or_else(|| ExportError::Mismatch("channel count".into()))?;
-    Ok((Bvh { skeleton: new_sk, motion }, off))
 }
 
 #[cfg(test)]

@@ -76,9 +76,7 @@ fn mass_properties(spec: &BodySpec) -> MassProperties {
     if spec.extra_mass > 0.0 {
         props += MassProperties::new(spec.joint_point(), spec.extra_mass as f32, Vec3::ZERO);
     }
-    let radius = match spec.shape {
-        BodyShape::Sphere { radius } | BodyShape::Capsule { radius, .. } => radius,
-    };
+    let radius = spec.shape.radius();
     for branch in &spec.branches {
         let mut bone = MassProperties::from_capsule(1.0, spec.base_point(), branch.end, radius);
         bone.set_mass(branch.mass as f32, true);
@@ -92,9 +90,10 @@ fn mass_properties(spec: &BodySpec) -> MassProperties {
 
 /// The body's colliders: its shape, and a capsule per branch of a compound.
 fn colliders(spec: &BodySpec) -> Vec<ColliderBuilder> {
-    let (own, radius) = match spec.shape {
-        BodyShape::Sphere { radius } => (ColliderBuilder::ball(radius), radius),
-        BodyShape::Capsule { half, radius } => (ColliderBuilder::capsule_from_endpoints(-half, half, radius), radius),
+    let radius = spec.shape.radius();
+    let own = match spec.shape {
+        BodyShape::Sphere { .. } => ColliderBuilder::ball(radius),
+        BodyShape::Capsule { half, .. } => ColliderBuilder::capsule_from_endpoints(-half, half, radius),
     };
     std::iter::once(own).chain(spec.branches.iter().map(|br| ColliderBuilder::capsule_from_endpoints(spec.base_point(), br.end, radius))).collect()
 }
