@@ -21,7 +21,8 @@ const PGS_ITERATIONS: usize = 2;
 const PGS_ITERATIONS_DEMANDING: usize = 4;
 
 /// The `torque` law's link motors: their gains are the `pd` gains of a law this many times
-/// as fast (stiffness `Kp·G²`, damping `Kf·G`); implicit motors stay stable there.
+/// as fast (stiffness `Kp·G²·I`, damping `Kf·G·I`, see [`link_motor_inertia`]); implicit
+/// motors stay stable there.
 pub const LINK_MOTOR_GAIN: f32 = 2.0;
 
 /// The ground contact's spring frequency under the `torque` law (Hz).
@@ -86,6 +87,19 @@ fn mass_properties(spec: &BodySpec) -> MassProperties {
         }
     }
     props
+}
+
+/// The inertia `I` that scales a link's motor gains into torques: half the child body's largest
+/// principal moment, the reduced inertia `1/(1/I + 1/I)` of two such bodies.
+///
+/// The same `I` on every axis makes the motor equally stiff about each one. Rapier's
+/// acceleration-based motor instead scales each axis by the pair's inertia about it, which is
+/// tiny about a limb's long axis: the leg chain then twists freely, a swinging foot lands turned
+/// by 15° on average (02_01) and its ankle wrestles friction through stance, so the foot
+/// skids. With this `I`: 6°, and 02_01's skating falls from 3.5 to 2.0 mm per frame
+/// (docs/results.md, section 6).
+pub fn link_motor_inertia(child: &BodySpec) -> f32 {
+    0.5 * mass_properties(child).principal_inertia().max_element()
 }
 
 /// The body's colliders: its shape, and a capsule per branch of a compound.
@@ -184,8 +198,10 @@ impl SkeletonWorld {
                 if let Some((stiffness, damping)) = motors.filter(|_| plan.bodies[link.child].controlled) {
                     let relative = initial[link.parent].rotation.inverse() * initial[link.child].rotation;
                     joint.set_local_frame1(Pose::from_parts(link.parent_anchor, relative));
+                    let inertia = link_motor_inertia(&plan.bodies[link.child]);
                     for axis in [JointAxis::AngX, JointAxis::AngY, JointAxis::AngZ] {
-                        joint.set_motor(axis, 0.0, 0.0, stiffness, damping);
+                        joint.set_motor(axis, 0.0, 0.0, stiffness * inertia, damping * inertia);
+                        joint.set_motor_model(axis, MotorModel::ForceBased);
                     }
                 }
                 joint

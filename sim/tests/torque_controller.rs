@@ -8,6 +8,7 @@
 use glam::DVec3;
 use mocapsim_bvh::{Bvh, Capture, CaptureOptions, Motion, TPosePolicy, write_bvh};
 use mocapsim_sim::{BodyModel, ControllerKind, JointFrame, PreparedCapture, Record, SimConfig, Simulation, run};
+use std::f64::consts::{PI, TAU};
 
 fn fixture(name: &str) -> PreparedCapture {
     let path = format!("{}/../fixtures/bvh/{name}.bvh", env!("CARGO_MANIFEST_DIR"));
@@ -145,7 +146,7 @@ fn a_walk_is_carried_by_the_ground_with_a_small_residual() {
     let m = &out.metrics;
     assert_eq!(m.fell_at_frame, None);
     // The goals with margin: ≤ 25 mm mean error, ≤ 5 % of the weight as residual
-    // (measured 5.0 mm and 5.2 %; the bounds leave room for solver changes, not for a puppet,
+    // (measured 4.6 mm and 4.5 %; the bounds leave room for solver changes, not for a puppet,
     // which needs 100 %).
     assert!(m.mpjpe_mm < 25.0, "mean error {} mm", m.mpjpe_mm);
     assert!(m.external_wrench.force_mean_pct_weight < 10.0, "residual {} % of weight", m.external_wrench.force_mean_pct_weight);
@@ -170,11 +171,48 @@ fn the_floor_is_fitted_through_the_stance_feet_and_the_capture_stands_on_it() {
     assert_eq!(out.info.floor_fit, Some(mocapsim_sim::FloorSource::Stance));
     let p = out.metrics.plausibility.as_ref().unwrap();
     assert!(p.capture.penetration_mm < 2.0 && p.capture.float_mm < 10.0, "{p:?}");
-    // The ground holds the feet: about a millimetre deep (measured 1.1 mm; 7 mm with Rapier's
-    // default contact spring). They skate more than the capture's (measured 4.7 vs 1.0 mm per
+    // The ground holds the feet: about a millimetre deep (measured 0.4 mm; 7 mm with Rapier's
+    // default contact spring). They skate more than the capture's (measured 2.0 vs 1.0 mm per
     // frame); the bound catches a foot that slides freely (tens of mm per frame).
     assert!(p.sim.penetration_mm < 1.5, "{p:?}");
     assert!(p.sim.skate_mm < 8.0 * p.capture.skate_mm.max(0.5), "{p:?}");
+}
+
+/// A stance foot points where the capture's does. The link motors are equally stiff about
+/// every axis (`mocapsim_sim::world::link_motor_inertia`). With Rapier's acceleration-based
+/// motors a leg twisted freely about its long axes, so a swinging foot landed turned and its
+/// ankle wrestled friction through stance: the foot skidded (02_01's skating 3.5 mm per frame,
+/// 2.0 now). Measured on this test's frames: 16.8° on average then, 7.2° now.
+#[test]
+fn stance_feet_point_where_the_captures_do() {
+    let capture = fixture("02_01");
+    let feet: Vec<(usize, usize)> = ["Left", "Right"]
+        .iter()
+        .map(|side| (capture.find(&format!("{side}Foot")).unwrap(), capture.find(&format!("{side}ToeBase")).unwrap()))
+        .collect();
+    // Heading about the capture's up axis (+Y).
+    let heading = |v: DVec3| v.x.atan2(v.z);
+    let out = run(&capture, &torque(true), Record { poses: true, ..Record::default() }).unwrap();
+    let (mut sum, mut count) = (0.0f64, 0usize);
+    // `positions[i]` is motion frame `i` (the first is the initial pose).
+    for (k, simulated) in out.positions.iter().enumerate().skip(1) {
+        let (before, truth) = (capture.positions(k - 1), capture.positions(k));
+        for &(ankle, toe) in &feet {
+            let bone = truth[toe] - truth[ankle];
+            let step = truth[toe] - before[toe];
+            // Stance: the capture's toe still (under 2 mm a frame, 0.035 CMU units) and its foot
+            // flat (the bone less than 30° from level).
+            if step.length() < 0.035 && bone.y.abs() < 0.5 * bone.length() {
+                let turn = heading(simulated[toe] - simulated[ankle]) - heading(bone);
+                sum += ((turn + PI).rem_euclid(TAU) - PI).abs().to_degrees();
+                count += 1;
+            }
+        }
+    }
+    assert!(count > 100, "{count} stance frames");
+    let mean = sum / count as f64;
+    eprintln!("stance foot heading error: {mean:.1}° over {count} foot frames");
+    assert!(mean < 10.0, "stance feet turned {mean:.1}° from the capture's on average");
 }
 
 #[test]
