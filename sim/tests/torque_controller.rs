@@ -172,17 +172,18 @@ fn the_floor_is_fitted_through_the_stance_feet_and_the_capture_stands_on_it() {
     let p = out.metrics.plausibility.as_ref().unwrap();
     assert!(p.capture.penetration_mm < 2.0 && p.capture.float_mm < 10.0, "{p:?}");
     // The ground holds the feet: about a millimetre deep (measured 0.4 mm; 7 mm with Rapier's
-    // default contact spring). They skate more than the capture's (measured 2.0 vs 1.0 mm per
+    // default contact spring). They skate more than the capture's (measured 1.5 vs 1.0 mm per
     // frame); the bound catches a foot that slides freely (tens of mm per frame).
     assert!(p.sim.penetration_mm < 1.5, "{p:?}");
     assert!(p.sim.skate_mm < 8.0 * p.capture.skate_mm.max(0.5), "{p:?}");
 }
 
 /// A stance foot points where the capture's does. The link motors are equally stiff about
-/// every axis (`mocapsim_sim::world::link_motor_inertia`). With Rapier's acceleration-based
+/// every axis (`link_motor_inertia` in `sim/src/world.rs`). With Rapier's acceleration-based
 /// motors a leg twisted freely about its long axes, so a swinging foot landed turned and its
 /// ankle wrestled friction through stance: the foot skidded (02_01's skating 3.5 mm per frame,
-/// 2.0 now). Measured on this test's frames: 16.8° on average then, 7.2° now.
+/// 1.5 now). Measured on this test's frames: 16.8° on average then, 7.2° with the motors
+/// changed, 5.7° with the contact split's lean term too.
 #[test]
 fn stance_feet_point_where_the_captures_do() {
     let capture = fixture("02_01");

@@ -7,15 +7,18 @@
 //! `(R_F, R_T)`:
 //!
 //! ```text
-//! minimise   |R_F|²/(Mg)² + |R_T|²/(MgH)² + ε·Σ|g_k|²/(Mg)²
+//! minimise   |R_F|²/(Mg)² + |R_T|²/(MgH)² + ε·Σ|g_k|²/(Mg)² + λ·Σ |t_k|²/(n_k·Mg)
 //! subject to Σ g_k + R_F = W_F
 //!            Σ (s_k − x) × g_k + R_T = W_T
-//!            ‖g_k − (n·g_k)·n‖ ≤ μ·(n·g_k)        (friction cone about the ground normal n)
+//!            ‖t_k‖ ≤ μ·n_k        (friction cone about the ground normal n)
 //! ```
 //!
-//! a second-order cone program, solved by Clarabel (an interior-point conic solver). Forces
-//! are scaled by the figure's weight `Mg` and lever arms by its height `H` so the problem is
-//! well conditioned at any unit scale; the small `ε` makes the split unique.
+//! with `n_k = n·g_k` and `t_k = g_k − n_k·n` a contact's normal and tangential parts: a
+//! second-order cone program (the lean term `|t|²/n` through an auxiliary bound `l_k` and the
+//! rotated cone `l_k·n_k ≥ |t_k|²`), solved by Clarabel (an interior-point conic solver).
+//! Forces are scaled by the figure's weight `Mg` and lever arms by its height `H` so the problem
+//! is well conditioned at any unit scale; the small `ε` makes the split unique and the lean
+//! weight `λ` shares tangential force in proportion to the normal load.
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
@@ -23,6 +26,14 @@ use glam::DVec3;
 
 /// Weight of the contact forces' size in the objective, relative to the residual's.
 pub const CONTACT_REGULARISATION: f64 = 1e-4;
+
+/// Weight of each contact's lean `|g_t|²/g_n` (its tangential force squared over its normal
+/// force, both in units of the weight) in the objective. With it the contacts share a
+/// tangential need in proportion to the load they carry, so a foot that is landing or lifting
+/// off is not asked for the friction of a loaded one: it skidded when it was (02_01's skating
+/// 2.0 → 1.5 mm per frame; docs/results.md, section 6). 1e-2 leaves the residual as it was;
+/// 1 also shares the load itself differently and doubles the residual.
+pub const LEAN_WEIGHT: f64 = 1e-2;
 
 /// The conic solver's gap and feasibility tolerances (the problem is scaled to the weight).
 pub const SOLVER_TOLERANCE: f64 = 1e-6;
@@ -106,16 +117,18 @@ pub fn split_wrench(problem: &SplitProblem, contacts: &[ContactPoint]) -> Wrench
         return WrenchSplit::all_residual(problem, k);
     }
     let (fs, ls) = (problem.weight, problem.height);
-    let n_vars = 3 * k + 6;
-    let (rf, rt) = (3 * k, 3 * k + 3);
+    // Variables: the contact forces, the residual force and torque, one lean bound per contact.
+    let n_vars = 4 * k + 6;
+    let (rf, rt, lean) = (3 * k, 3 * k + 3, 3 * k + 6);
     // Objective.
     let mut p = vec![0.0; n_vars * n_vars];
-    for i in 0..n_vars {
+    for i in 0..lean {
         p[i * n_vars + i] = if i < rf { 2.0 * CONTACT_REGULARISATION } else { 2.0 };
     }
-    let q = vec![0.0; n_vars];
-    // Constraints: 6 equalities, then one 3-cone per contact.
-    let rows = 6 + 3 * k;
+    let mut q = vec![0.0; n_vars];
+    q[lean..].iter_mut().for_each(|v| *v = LEAN_WEIGHT);
+    // Constraints: 6 equalities, then a friction 3-cone per contact, then a lean 4-cone per contact.
+    let rows = 6 + 7 * k;
     let mut a = vec![0.0; rows * n_vars];
     let mut b = vec![0.0; rows];
     let set = |a: &mut Vec<f64>, r: usize, c: usize, v: f64| a[r * n_vars + c] = v;
@@ -145,9 +158,20 @@ pub fn split_wrench(problem: &SplitProblem, contacts: &[ContactPoint]) -> Wrench
                 set(&mut a, 6 + 3 * i + r, 3 * i + axis, -dir[axis]);
             }
         }
+        // Lean: ‖(s − g_n, 2·g_t)‖ ≤ s + g_n, i.e. s ≥ |g_t|²/g_n.
+        let row = 6 + 3 * k + 4 * i;
+        set(&mut a, row, lean + i, -1.0);
+        set(&mut a, row + 1, lean + i, -1.0);
+        for axis in 0..3 {
+            set(&mut a, row, 3 * i + axis, -problem.normal[axis]);
+            set(&mut a, row + 1, 3 * i + axis, problem.normal[axis]);
+            set(&mut a, row + 2, 3 * i + axis, -2.0 * t1[axis]);
+            set(&mut a, row + 3, 3 * i + axis, -2.0 * t2[axis]);
+        }
     }
     let mut cones: Vec<SupportedConeT<f64>> = vec![SupportedConeT::ZeroConeT(6)];
     cones.extend((0..k).map(|_| SupportedConeT::SecondOrderConeT(3)));
+    cones.extend((0..k).map(|_| SupportedConeT::SecondOrderConeT(4)));
     // Forces to 1e-6 of the weight are far below what the contacts resolve; the default 1e-8
     // costs iterations for nothing.
     let settings = DefaultSettings {
@@ -203,6 +227,24 @@ mod tests {
         let g = s.contact_forces[0];
         assert!(g.x <= g.y * 1.0 + 1.0, "{g:?}");
         assert!(s.residual_force.x > 50.0, "{:?}", s.residual_force);
+    }
+
+    #[test]
+    fn contacts_share_a_sideways_need_in_proportion_to_their_load() {
+        // Two feet of two contacts each; the torque balance puts three times the load on the
+        // foot under x = -0.1 as on the one under x = 0.3. A sideways need along x is free to go
+        // to either foot (it makes no torque about the ground-level reference): each foot gets
+        // its load's share, not half.
+        let at = |body, x: f64, z: f64| ContactPoint { body, point: DVec3::new(x, 0.0, z) };
+        let feet = [at(1, -0.1, -0.05), at(1, -0.1, 0.05), at(2, 0.3, -0.05), at(2, 0.3, 0.05)];
+        let problem = SplitProblem { reference: DVec3::ZERO, ..standing(DVec3::new(100.0, 686.7, 0.0)) };
+        let s = split_wrench(&problem, &feet);
+        // The lean term costs a little residual (measured 1.0 N, 0.14 % of the weight).
+        assert!(s.residual_force.length() < 5e-3 * 686.7 && s.residual_torque.length() < 5e-3 * 686.7, "{s:?}");
+        let foot = |b: usize| s.contact_forces.iter().zip(&feet).filter(|(_, c)| c.body == b).map(|(g, _)| *g).sum::<DVec3>();
+        let (heavy, light) = (foot(1), foot(2));
+        assert!((heavy.y / light.y - 3.0).abs() < 0.05, "loads {heavy} {light}");
+        assert!((heavy.x / light.x - 3.0).abs() < 0.15, "sideways {heavy} {light}: not in proportion to the load");
     }
 
     #[test]
