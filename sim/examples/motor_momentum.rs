@@ -12,6 +12,10 @@
 //! integration). So the leak is in the joint solve with anisotropic inertia, not in our
 //! torques: the torque mode's momentum test is bounded by it (sim/tests/torque_controller.rs).
 //!
+//! The motors here are Rapier's default acceleration-based ones; the `torque` law's are now
+//! force-based (`link_motor_inertia` in `sim/src/world.rs`), and its momentum test still shows
+//! the same order of leak (0.24 of the bodies' momenta over 60 frames of 02_01).
+//!
 //! `cargo run -p mocapsim-sim --example motor_momentum` (optional `DT=seconds`, `ITERS=n`)
 use rapier3d::prelude::*;
 

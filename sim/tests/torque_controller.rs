@@ -146,7 +146,7 @@ fn a_walk_is_carried_by_the_ground_with_a_small_residual() {
     let m = &out.metrics;
     assert_eq!(m.fell_at_frame, None);
     // The goals with margin: ≤ 25 mm mean error, ≤ 5 % of the weight as residual
-    // (measured 4.6 mm and 4.5 %; the bounds leave room for solver changes, not for a puppet,
+    // (measured 4.6 mm and 4.4 %; the bounds leave room for solver changes, not for a puppet,
     // which needs 100 %).
     assert!(m.mpjpe_mm < 25.0, "mean error {} mm", m.mpjpe_mm);
     assert!(m.external_wrench.force_mean_pct_weight < 10.0, "residual {} % of weight", m.external_wrench.force_mean_pct_weight);
@@ -182,8 +182,9 @@ fn the_floor_is_fitted_through_the_stance_feet_and_the_capture_stands_on_it() {
 /// every axis (`link_motor_inertia` in `sim/src/world.rs`). With Rapier's acceleration-based
 /// motors a leg twisted freely about its long axes, so a swinging foot landed turned and its
 /// ankle wrestled friction through stance: the foot skidded (02_01's skating 3.5 mm per frame,
-/// 1.5 now). Measured on this test's frames: 16.8° on average then, 7.2° with the motors
-/// changed, 5.7° with the contact split's lean term too.
+/// 1.5 now). Measured on this test's frames: 5.7° now; 11.4° with the old motors and today's
+/// contact split (16.8° with neither change), 34° with force-based gains left on Rapier's
+/// acceleration-based model.
 #[test]
 fn stance_feet_point_where_the_captures_do() {
     let capture = fixture("02_01");
@@ -213,7 +214,7 @@ fn stance_feet_point_where_the_captures_do() {
     assert!(count > 100, "{count} stance frames");
     let mean = sum / count as f64;
     eprintln!("stance foot heading error: {mean:.1}° over {count} foot frames");
-    assert!(mean < 10.0, "stance feet turned {mean:.1}° from the capture's on average");
+    assert!(mean < 8.0, "stance feet turned {mean:.1}° from the capture's on average");
 }
 
 #[test]

@@ -32,7 +32,7 @@ pub const CONTACT_REGULARISATION: f64 = 1e-4;
 /// tangential need in proportion to the load they carry, so a foot that is landing or lifting
 /// off is not asked for the friction of a loaded one: it skidded when it was (02_01's skating
 /// 2.0 → 1.5 mm per frame; docs/results.md, section 6). 1e-2 leaves the residual as it was;
-/// 1 also shares the load itself differently and doubles the residual.
+/// 1 also shares the load itself differently and takes 2.3–2.9× the residual.
 pub const LEAN_WEIGHT: f64 = 1e-2;
 
 /// The conic solver's gap and feasibility tolerances (the problem is scaled to the weight).
