@@ -316,6 +316,8 @@ struct Exporter<'a> {
     /// exact either way, and the rotation keeps its bone pointing at it, as an editor shows
     /// the rig.
     aimed: Vec<Vec<usize>>,
+    /// Per skeleton entry, the axes of its rotation channels in file order.
+    rotation_axes: Vec<Vec<Axis>>,
 }
 
 impl<'a> Exporter<'a> {
@@ -334,13 +336,15 @@ impl<'a> Exporter<'a> {
                 aimed[p].push(c);
             }
         }
-        Exporter { capture, prepared, output, kin: capture.kinematics(), joint_of_entry, based, aimed }
+        let rotation_axes =
+            capture.bvh.skeleton.joints().iter().map(|j| j.channels.iter().filter(|c| c.is_rotation()).map(|c| c.axis()).collect()).collect();
+        Exporter { capture, prepared, output, kin: capture.kinematics(), joint_of_entry, based, aimed, rotation_axes }
     }
 
     /// The export under `rules`, and how far each joint entry of the written file lands from
     /// the run's position for it at worst (file units; zero for End Sites).
     fn motion(&self, rules: &[Option<Translation>]) -> Result<(Bvh, Vec<f64>), ExportError> {
-        let Exporter { capture, prepared, output, kin, joint_of_entry, based, aimed } = self;
+        let Exporter { capture, prepared, output, kin, joint_of_entry, based, aimed, rotation_axes } = self;
         let bvh = &capture.bvh;
         let sk = &bvh.skeleton;
         let new_sk = exported_skeleton(sk, rules)?;
@@ -392,11 +396,11 @@ impl<'a> Exporter<'a> {
                     many => kabsch(many).unwrap_or_else(|| swing(prior * many[0].0, many[0].1) * prior),
                 };
                 let local = (parent_rot.inverse() * rotation).normalize();
-                let rot_axes: Vec<Axis> = joint.channels.iter().filter(|c| c.is_rotation()).map(|c| c.axis()).collect();
-                let angles = rotation_angles(&rot_axes, local, &rotation_values(joint, original));
+                let rot_axes = &rotation_axes[e];
+                let angles = rotation_angles(rot_axes, local, &rotation_values(joint, original));
                 // What a reader composes from the written angles (exactly `rotation` with three
                 // rotation channels), so that children are placed from the same frame.
-                let written = angles.iter().zip(&rot_axes).fold(DQuat::IDENTITY, |q, (a, axis)| q * channel_rotation(Channel::Rotation(*axis), *a));
+                let written = angles.iter().zip(rot_axes).fold(DQuat::IDENTITY, |q, (a, axis)| q * channel_rotation(Channel::Rotation(*axis), *a));
                 world_pos[e] = position;
                 world_rot[e] = (parent_rot * written).normalize();
                 off[e] = off[e].max(position.distance(sim_pos[j]));

@@ -27,7 +27,7 @@ use glam::DVec3;
 /// Weight of the contact forces' size in the objective, relative to the residual's.
 pub const CONTACT_REGULARISATION: f64 = 1e-4;
 
-/// Weight of each contact's lean `|g_t|²/g_n` (its tangential force squared over its normal
+/// Weight `λ` of each contact's lean `|t_k|²/n_k` (its tangential force squared over its normal
 /// force, both in units of the weight) in the objective. With it the contacts share a
 /// tangential need in proportion to the load they carry, so a foot that is landing or lifting
 /// off is not asked for the friction of a loaded one: it skidded when it was (02_01's skating
