@@ -24,30 +24,33 @@ fn kernel(sigma: f64, max_radius: usize) -> Vec<f64> {
 }
 
 impl SmoothedMotion {
-    /// Smooths `capture` with a Gaussian of `sigma_seconds`; the window shrinks near the ends
-    /// (renormalised), so the first and last frames stay close to the capture's.
+    /// Smooths `capture` with a Gaussian of `sigma_seconds`. Beyond its ends each path is
+    /// continued by point reflection about the end frame (`2·x₀ − xᵢ`, and `q₀·qᵢ⁻¹·q₀` for an
+    /// orientation): the "odd" padding of signal processing, so a steady motion keeps its speed
+    /// and place right up to the first and last frames. A window that only shrank there would
+    /// put the first frame ahead of the capture and start the figure nearly still (0.8 σ of
+    /// travel: 4 cm on a CMU walk, which the torque law then had to catch up in a lunge).
     pub fn new(capture: &PreparedCapture, sigma_seconds: f64) -> SmoothedMotion {
         let joints = capture.joint_count();
         let frames = capture.frame_count();
+        let last = frames.saturating_sub(1);
         let sigma = sigma_seconds / capture.frame_time;
-        let w = kernel(sigma.max(1e-9), frames);
-        let r = w.len() / 2;
+        // A reflected frame must exist: at most `last` frames each side.
+        let w = kernel(sigma.max(1e-9), last);
+        let r = (w.len() / 2) as isize;
         let mut positions = Vec::with_capacity(frames * joints);
         let mut rotations = Vec::with_capacity(frames * joints);
         for k in 0..frames {
-            let lo = k.saturating_sub(r);
-            let hi = (k + r).min(frames - 1);
             for j in 0..joints {
                 let centre = capture.rotations(k)[j];
-                let (mut p, mut q, mut total) = (DVec3::ZERO, DVec4::ZERO, 0.0);
-                for i in lo..=hi {
-                    let weight = w[i + r - k];
-                    p += capture.positions(i)[j] * weight;
-                    let qi = DVec4::from(capture.rotations(i)[j]);
-                    q += if qi.dot(DVec4::from(centre)) < 0.0 { -qi } else { qi } * weight;
-                    total += weight;
+                let (mut p, mut q) = (DVec3::ZERO, DVec4::ZERO);
+                for (o, weight) in (-r..=r).zip(&w) {
+                    let (pi, qi) = reflected(capture, j, k as isize + o, last);
+                    p += pi * *weight;
+                    let qi = DVec4::from(qi);
+                    q += if qi.dot(DVec4::from(centre)) < 0.0 { -qi } else { qi } * *weight;
                 }
-                positions.push(p / total);
+                positions.push(p);
                 rotations.push(DQuat::from_vec4(q).normalize());
             }
         }
@@ -65,9 +68,65 @@ impl SmoothedMotion {
     }
 }
 
+/// Joint `j`'s position and orientation at frame `i`, which may lie up to `last` frames before
+/// the first frame or after the last one: there, the point reflection of the frame as far
+/// inside about the end frame.
+fn reflected(capture: &PreparedCapture, j: usize, i: isize, last: usize) -> (DVec3, DQuat) {
+    let at = |k: usize| (capture.positions(k)[j], capture.rotations(k)[j]);
+    let mirror = |end: usize, inside: usize| {
+        let ((p0, q0), (pi, qi)) = (at(end), at(inside));
+        (2.0 * p0 - pi, (q0 * qi.inverse() * q0).normalize())
+    };
+    if i < 0 {
+        mirror(0, i.unsigned_abs())
+    } else if i as usize > last {
+        mirror(last, 2 * last - i as usize)
+    } else {
+        at(i as usize)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use mocapsim_bvh::{Bvh, Capture, CaptureOptions};
+
+    /// A two-joint capture walking 1.3 units per frame along x while its root turns 2° per
+    /// frame about y and its leg swings on a sine, over `frames` frames.
+    fn steady_walk(frames: usize) -> PreparedCapture {
+        let mut text = String::from(
+            "HIERARCHY\nROOT hips\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n \
+             JOINT leg\n {\n  OFFSET 0 -50 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n  End Site\n  {\n   OFFSET 0 -50 0\n  }\n }\n}\n",
+        );
+        text.push_str(&format!("MOTION\nFrames: {frames}\nFrame Time: 0.0083333\n"));
+        for k in 0..frames {
+            let swing = 20.0 * (k as f64 * 0.2).sin();
+            text.push_str(&format!("{} 100 0 0 0 {} {swing} 0 0\n", 1.3 * k as f64, 2.0 * k as f64));
+        }
+        let bvh = Bvh::parse(text.as_bytes(), "walk.bvh").unwrap();
+        PreparedCapture::new(&Capture::from_bvh(bvh, CaptureOptions::default()))
+    }
+
+    #[test]
+    fn a_steady_motion_keeps_its_place_and_speed_up_to_the_ends() {
+        let capture = steady_walk(40);
+        let smoothed = SmoothedMotion::new(&capture, 4.0 * capture.frame_time);
+        let last = capture.frame_count() - 1;
+        for k in [0, 1, 5, last - 1, last] {
+            // The root moves and turns at a constant rate: smoothing leaves it where it is,
+            // end frames included (a shrinking window put frame 0 about 4 units ahead).
+            let (p, q) = (smoothed.positions(k)[0], smoothed.rotations(k)[0]);
+            assert!((p - capture.positions(k)[0]).length() < 1e-9, "frame {k}: {p} against {}", capture.positions(k)[0]);
+            let turn = q.angle_between(capture.rotations(k)[0]);
+            assert!(turn < 1e-6, "frame {k}: {turn} rad");
+        }
+        // The leg's swing (a sine) is smoothed, but its end frames stay on the capture's.
+        for k in [0, last] {
+            assert!(smoothed.rotations(k)[1].angle_between(capture.rotations(k)[1]) < 1e-6, "frame {k}");
+        }
+        let mid = capture.frame_count() / 2;
+        assert!(smoothed.rotations(mid)[1].angle_between(capture.rotations(mid)[1]) > 1e-3, "the swing should be smoothed");
+    }
 
     #[test]
     fn the_kernel_is_normalised_and_symmetric() {

@@ -146,10 +146,14 @@ fn a_walk_is_carried_by_the_ground_with_a_small_residual() {
     let m = &out.metrics;
     assert_eq!(m.fell_at_frame, None);
     // The goals with margin: ≤ 25 mm mean error, ≤ 5 % of the weight as residual
-    // (measured 4.6 mm and 4.4 %; the bounds leave room for solver changes, not for a puppet,
+    // (measured 4.5 mm and 2.7 %; the bounds leave room for solver changes, not for a puppet,
     // which needs 100 %).
     assert!(m.mpjpe_mm < 25.0, "mean error {} mm", m.mpjpe_mm);
     assert!(m.external_wrench.force_mean_pct_weight < 10.0, "residual {} % of weight", m.external_wrench.force_mean_pct_weight);
+    // No lunge at either end: the smoothed targets keep the capture's pace up to its first and
+    // last frames (measured peak 13 % of the weight; 119 % when the smoothing window shrank
+    // there, which started the figure nearly still and 4 cm behind).
+    assert!(m.external_wrench.force_max_pct_weight < 30.0, "peak residual {} % of weight", m.external_wrench.force_max_pct_weight);
     assert!(m.contact.mean_pct_weight > 90.0, "ground carried {} %", m.contact.mean_pct_weight);
     // The same walk under pd: the controller carries the weight, the ground nothing.
     let pd = run(&capture, &SimConfig::default(), Record::default()).unwrap().metrics;
@@ -172,7 +176,7 @@ fn the_floor_is_fitted_through_the_stance_feet_and_the_capture_stands_on_it() {
     let p = out.metrics.plausibility.as_ref().unwrap();
     assert!(p.capture.penetration_mm < 2.0 && p.capture.float_mm < 10.0, "{p:?}");
     // The ground holds the feet: about a millimetre deep (measured 0.4 mm; 7 mm with Rapier's
-    // default contact spring). They skate more than the capture's (measured 1.5 vs 1.0 mm per
+    // default contact spring). They skate more than the capture's (measured 1.4 vs 1.0 mm per
     // frame); the bound catches a foot that slides freely (tens of mm per frame).
     assert!(p.sim.penetration_mm < 1.5, "{p:?}");
     assert!(p.sim.skate_mm < 8.0 * p.capture.skate_mm.max(0.5), "{p:?}");
