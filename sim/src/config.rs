@@ -167,8 +167,8 @@ pub struct SimConfig {
     /// `torque` only: the figure's total mass in kg, split over the bodies by de Leva's (1996)
     /// segment fractions (where `masses` gives none).
     pub body_mass: f64,
-    /// `torque` only: the largest joint torque any link may apply (N·m in metres); `None`: no
-    /// limit.
+    /// `torque` only: the largest joint torque any link may apply, feed-forward and motor
+    /// feedback together (N·m in metres); `None`: no limit.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub torque_limit: Option<f64>,
     /// `torque` only: per-joint torque limits (N·m) by the name of the joint where the link

@@ -134,8 +134,11 @@ pub struct Simulation {
     fell: Option<usize>,
     /// Total mass of the bodies (simulation units).
     total_mass: f64,
-    /// Under `torque`, each link's torque in the last step.
+    /// Under `torque`, each link's feed-forward torque in the last step (its motors' feedback
+    /// comes on top, read back from the engine).
     last_link_torques: Vec<DVec3>,
+    /// Under `torque`, whether each link's feed-forward torque was cut to its limit last step.
+    last_limited: Vec<bool>,
     /// File frames where the bodies were put back on the target ([`Simulation::restart_at`]).
     cuts: Vec<usize>,
 }
@@ -184,6 +187,7 @@ impl Simulation {
             fell: None,
             total_mass,
             last_link_torques: Vec::new(),
+            last_limited: Vec::new(),
             cuts: Vec::new(),
             world,
             controller,
@@ -221,6 +225,9 @@ impl Simulation {
         let k = plan.substeps as u32;
         let controls = if self.torque.is_some() { self.torque_controls(k) } else { self.tracking_controls(k) };
         self.apply_and_step(&controls, plan);
+        if self.torque.is_some() {
+            self.record_joint_torques();
+        }
         self.frame = frame;
         self.targets.shift();
         self.measure(truth, true)
@@ -349,14 +356,30 @@ impl Simulation {
         let ahead: Vec<(DVec3, DQuat)> = (0..poses.len()).map(|i| target_pose(window.next(), i)).collect();
         let contacts = law.contact_points(&self.plan, &poses, &now, &ahead, self.dt);
         let step = law.step(&needs, &link_points, &contacts);
-        self.physics.joint_torques.iter_mut().for_each(|t| *t = 0.0);
-        for ((link, torque), limited) in self.plan.links.iter().zip(&step.link_torques).zip(&step.limited) {
-            self.wrench.push_joint_torque(link.joint, torque.length(), *limited);
-            self.physics.joint_torques[link.joint] += torque.length();
+        // A limited link's motors get what its feed-forward leaves of the limit, so that the
+        // two together stay within it.
+        for (l, torque) in step.link_torques.iter().enumerate() {
+            if let Some(limit) = law.link_limit(l) {
+                self.world.set_link_motor_cap(l, ((limit - torque.length()).max(0.0) / 3f64.sqrt()) as f32);
+            }
         }
         let controls = step.controls.iter().map(|(f, t)| (f.as_vec3(), t.as_vec3())).collect();
         self.last_link_torques = step.link_torques;
+        self.last_limited = step.limited;
         controls
+    }
+
+    /// Under `torque`, after a step: each link's whole torque on its child (the feed-forward
+    /// pair plus its motors' feedback, read back from the engine) into the joint torque
+    /// metrics and the frame's physics, and whether it met its limit.
+    fn record_joint_torques(&mut self) {
+        self.physics.joint_torques.iter_mut().for_each(|t| *t = 0.0);
+        for (l, link) in self.plan.links.iter().enumerate() {
+            let total = (self.last_link_torques[l] + self.world.link_motor_torque(l).as_dvec3()).length();
+            let limited = self.last_limited[l] || self.world.link_motor_saturated(l);
+            self.wrench.push_joint_torque(link.joint, total, limited);
+            self.physics.joint_torques[link.joint] += total;
+        }
     }
 
     /// The figure's linear momentum and centre of mass (simulation units).
@@ -518,8 +541,9 @@ impl Simulation {
         (0..self.world.body_count()).map(|i| self.world.control(i)).collect()
     }
 
-    /// Under `torque`, the torque each link applied to its child in the last step (its parent
-    /// got the opposite); empty for the other laws.
+    /// Under `torque`, the feed-forward torque each link applied to its child in the last step
+    /// as an equal and opposite pair of body torques (its parent got the opposite; the link's
+    /// motors added their feedback inside the engine's joint solve); empty for the other laws.
     pub fn link_torques(&self) -> &[DVec3] {
         &self.last_link_torques
     }
@@ -541,5 +565,65 @@ impl Simulation {
     /// Total mass of the bodies (kg when simulating in metres).
     pub fn total_mass(&self) -> f64 {
         self.total_mass
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{BodyModel, ControllerKind};
+    use mocapsim_bvh::{Capture, CaptureOptions};
+
+    /// The torque a leaf body's link applies is what turns it: with no gravity or ground, the
+    /// body's angular momentum about its link's anchor changes only by that torque (the link's
+    /// constraint force acts at the anchor), `τ = dL_A/dt + v_A × p`. The feed-forward pair
+    /// alone misses the motors' feedback; with the motors' torque read back from the engine
+    /// the two agree.
+    #[test]
+    fn a_leaf_link_torque_is_what_turns_its_body() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../fixtures/bvh/02_01.bvh");
+        let capture = PreparedCapture::new(&Capture::load(path, CaptureOptions::default()).unwrap());
+        let config = SimConfig {
+            controller: ControllerKind::Torque,
+            model: BodyModel::Constrained,
+            residual: false,
+            gravity: 0.0,
+            ground: false,
+            ..SimConfig::default()
+        };
+        let frame = |k: usize| JointFrame { positions: capture.positions(k), rotations: Some(capture.rotations(k)), velocities: None };
+        let mut sim = Simulation::new(&capture, &config, frame(0)).unwrap();
+        let links = sim.plan.links.clone();
+        let leaves: Vec<usize> = (0..links.len()).filter(|&l| !links.iter().any(|o| o.parent == links[l].child) && !links[l].fixed).collect();
+        assert!(leaves.len() >= 4, "{leaves:?}");
+        // The leaf's angular momentum about the anchor, and `v_A × p`.
+        let about_anchor = |sim: &Simulation, l: usize| {
+            let c = links[l].child;
+            let (s, m) = (sim.world.state(c), sim.world.mass(c));
+            let a = sim.world.pose(c) * links[l].child_anchor;
+            let p = s.velocity * m;
+            let spin = sim.world.current_inertia_times(c, s.angular_velocity);
+            let v_a = s.velocity + s.angular_velocity.cross(a - s.com);
+            ((spin + (s.com - a).cross(p)).as_dvec3(), v_a.cross(p).as_dvec3())
+        };
+        let dt = sim.dt;
+        let (mut with_motors, mut feed_forward_only, mut scale) = (0.0f64, 0.0f64, 0.0f64);
+        for k in 1..40 {
+            let before: Vec<_> = leaves.iter().map(|&l| about_anchor(&sim, l)).collect();
+            sim.step(frame(k)).unwrap();
+            for (&l, (l0, c0)) in leaves.iter().zip(&before) {
+                let (l1, c1) = about_anchor(&sim, l);
+                let measured = (l1 - *l0) / dt + (c0 + c1) / 2.0;
+                let feed_forward = sim.last_link_torques[l];
+                let reported = feed_forward + sim.world.link_motor_torque(l).as_dvec3();
+                with_motors += (measured - reported).length_squared();
+                feed_forward_only += (measured - feed_forward).length_squared();
+                scale += measured.length_squared();
+            }
+        }
+        let (with_motors, feed_forward_only) = ((with_motors / scale).sqrt(), (feed_forward_only / scale).sqrt());
+        eprintln!("relative rms error: with motors {with_motors:.3}, feed-forward only {feed_forward_only:.3}");
+        // Measured: 0.15 with the motors (the read-back is the frame's last substep), 1.44 without.
+        assert!(with_motors < 0.3 && with_motors < 0.5 * feed_forward_only, "with motors {with_motors:.3}, feed-forward only {feed_forward_only:.3}");
     }
 }

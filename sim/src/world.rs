@@ -36,6 +36,9 @@ pub const TORQUE_GROUND_DAMPING_RATIO: f32 = 1.0;
 /// and contacts carry the weight (Rapier's default is 1).
 pub const TORQUE_STABILIZATION_ITERATIONS: usize = 2;
 
+/// The three angular axes a link's motors drive.
+const ANGULAR_AXES: [JointAxis; 3] = [JointAxis::AngX, JointAxis::AngY, JointAxis::AngZ];
+
 /// A body's initial pose and velocity.
 #[derive(Debug, Clone, Copy)]
 pub struct InitialBody {
@@ -307,6 +310,49 @@ impl SkeletonWorld {
             e[i] = 1.0;
             j.data.set_motor(axis, 0.0, (basis * e).dot(angular_velocity), m.stiffness, m.damping);
         }
+    }
+
+    /// The torque link `k`'s motors applied to its child body over the last step (world axes;
+    /// the parent got the opposite); zero for a link without motors. Rapier writes back each
+    /// motor's impulse of the step's last substep only, so this is that substep's torque, not
+    /// the frame's mean: 4–15 % off where the pull changes fast (`cargo run -p mocapsim-sim
+    /// --example motor_readback`), 15 % rms on a walk's leaf links (the test in
+    /// `sim/src/simulation.rs`).
+    pub fn link_motor_torque(&self, k: usize) -> Vec3 {
+        let Some(j) = self.physics.impulse_joints.get(self.links[k]) else { return Vec3::ZERO };
+        if j.data.motor_axes.is_empty() {
+            return Vec3::ZERO;
+        }
+        let params = &self.physics.integration_parameters;
+        let substep = params.dt / params.num_solver_iterations.max(1) as f32;
+        let basis = *self.physics.bodies[j.body1()].rotation() * j.data.local_frame1.rotation;
+        let impulse: Vec3 = ANGULAR_AXES.iter().enumerate().map(|(i, &axis)| basis * Vec3::AXES[i] * j.data.motors[axis as usize].impulse).sum();
+        // The impulse is the parent's side of the pair: the child gets the opposite.
+        -impulse / substep
+    }
+
+    /// Caps each of link `k`'s motor axes at `max_torque` (N·m in simulation units; `f32::MAX`
+    /// for no cap). With `T/√3` per axis the motors' torque is at most `T` in any direction.
+    pub fn set_link_motor_cap(&mut self, k: usize, max_torque: f32) {
+        let Some(j) = self.physics.impulse_joints.get_mut(self.links[k], false) else { return };
+        if j.data.motor_axes.is_empty() {
+            return;
+        }
+        for axis in ANGULAR_AXES {
+            j.data.set_motor_max_force(axis, max_torque);
+        }
+    }
+
+    /// True when one of link `k`'s motor axes was held at its cap in the last step's last
+    /// substep.
+    pub fn link_motor_saturated(&self, k: usize) -> bool {
+        let Some(j) = self.physics.impulse_joints.get(self.links[k]) else { return false };
+        let params = &self.physics.integration_parameters;
+        let substep = params.dt / params.num_solver_iterations.max(1) as f32;
+        ANGULAR_AXES.iter().any(|&axis| {
+            let m = j.data.motors[axis as usize];
+            m.max_force < f32::MAX && m.impulse.abs() >= 0.999 * m.max_force * substep
+        })
     }
 
     /// The world position of link `k`'s anchor on its child body (simulation units).

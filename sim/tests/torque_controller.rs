@@ -235,6 +235,27 @@ fn torque_limits_cut_and_report() {
     assert_eq!(other.torque_limited_frames, 0);
 }
 
+/// A limit holds a link's motors as well as its feed-forward torque: a forearm allowed
+/// 0.05 N·m cannot be held up and hangs, and the reported torque (feed-forward and motor
+/// feedback together) stays within the limit. Before the motors were capped, they held the
+/// hand within 8 mm of the capture whatever the limit.
+#[test]
+fn a_torque_limit_holds_the_motors_too() {
+    let capture = fixture("02_01");
+    let mut config = torque(true);
+    config.frames = Some([1, 120]);
+    let free = run(&capture, &config, Record::default()).unwrap().metrics;
+    config.max_torque.insert("LeftForeArm".into(), 0.05);
+    let limited = run(&capture, &config, Record::default()).unwrap().metrics;
+    let joint = |m: &mocapsim_sim::Metrics, name: &str| m.joints.iter().find(|j| j.name == name).unwrap().clone();
+    let elbow = joint(&limited, "LeftForeArm");
+    assert!(elbow.torque_peak_nm.unwrap() <= 0.05 + 1e-6, "{elbow:?}");
+    assert!(elbow.torque_limited_frames > 100, "{elbow:?}");
+    // Measured: the hand 60 mm from the capture on average, 0.8 mm without the limit.
+    let (hand, hand_free) = (joint(&limited, "LeftHand").mpjpe_mm, joint(&free, "LeftHand").mpjpe_mm);
+    assert!(hand > 30.0 && hand_free < 3.0, "hand {hand} mm limited, {hand_free} mm free");
+}
+
 #[test]
 fn a_fall_stops_only_a_torque_run() {
     let capture = fixture("141_02");

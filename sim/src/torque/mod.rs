@@ -112,6 +112,11 @@ impl TorqueLaw {
         }
     }
 
+    /// Link `l`'s torque limit (N·m), if it has one.
+    pub fn link_limit(&self, l: usize) -> Option<f64> {
+        self.links[l].limit
+    }
+
     /// The points where bodies with a ground collider touch the ground: each capsule end,
     /// heel or sphere whose surface is within [`CONTACT_TOLERANCE`] of the plane, projected onto it.
     /// `poses[i]` is body `i`'s (origin, rotation).
