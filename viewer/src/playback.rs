@@ -32,6 +32,9 @@ pub struct Playback {
     pub floor_height: Option<f32>,
     /// The run's residual and ground forces per frame; `None` when the simulator gave none.
     pub forces: Option<RunForces>,
+    /// Per joint, the mass (kg) the run gave the body at that joint (`None` where the joint has
+    /// no body of its own); empty when the simulator gave none.
+    pub joint_masses: Vec<Option<f64>>,
 }
 
 /// One simulated rigid body's collision shape placed where the body is at one frame, in render
@@ -127,6 +130,9 @@ impl Playback {
                 return Err(format!("bone ({p}, {c}) refers to a joint outside 0..{joints}"));
             }
         }
+        if !self.joint_masses.is_empty() && self.joint_masses.len() != joints {
+            return Err(format!("joint_masses has {} entries for {joints} joints", self.joint_masses.len()));
+        }
         if let Some(&j) = self.body_joint.iter().find(|&&j| j >= joints) {
             return Err(format!("body_joint refers to joint {j}, outside 0..{joints}"));
         }
@@ -174,6 +180,7 @@ mod tests {
             diverged_at: None,
             floor_height: Some(0.0),
             forces: None,
+            joint_masses: vec![None, Some(2.5)],
         }
     }
 
@@ -204,6 +211,10 @@ mod tests {
         let mut p = tiny();
         p.diverged_at = Some(3);
         assert!(p.validate().unwrap_err().contains("diverged_at"));
+
+        let mut p = tiny();
+        p.joint_masses.push(None);
+        assert!(p.validate().unwrap_err().contains("joint_masses"));
 
         let mut p = tiny();
         p.forces = Some(RunForces { frames: vec![None; 2], ..Default::default() });

@@ -75,14 +75,21 @@ pub fn set_locked(config: &mut SimConfig, joint: &str, locked: bool) {
     set_listed(&mut config.locked, joint, locked);
 }
 
-/// Mass of `joint`'s body, kg.
-pub fn mass(config: &SimConfig, joint: &str) -> f64 {
-    config.masses.get(joint).copied().unwrap_or(DEFAULT_MASS)
+/// Mass of `joint`'s body, kg: the one set in `config`, else what the last run gave it
+/// (`run`: `Some(Some(m))` a body of `m` kg, e.g. de Leva's share under `torque`; `Some(None)` no
+/// body of its own, so 0 kg), else (no run yet) [`DEFAULT_MASS`].
+pub fn mass(config: &SimConfig, joint: &str, run: Option<Option<f64>>) -> f64 {
+    config.masses.get(joint).copied().unwrap_or(match run {
+        Some(own) => own.unwrap_or(0.0),
+        None => DEFAULT_MASS,
+    })
 }
 
-/// Sets the mass of `joint`'s body; [`DEFAULT_MASS`] removes the entry.
+/// Sets the mass of `joint`'s body. Under `pd` and `paper`, whose bodies weigh
+/// [`DEFAULT_MASS`] unless set, that mass removes the entry; under `torque` (de Leva's shares
+/// unless set) every value set is kept.
 pub fn set_mass(config: &mut SimConfig, joint: &str, mass: f64) {
-    if mass == DEFAULT_MASS {
+    if mass == DEFAULT_MASS && config.controller != ControllerKind::Torque {
         config.masses.remove(joint);
     } else {
         config.masses.insert(joint.to_string(), mass);
@@ -151,9 +158,24 @@ mod tests {
         set_locked(&mut c, "Neck", false);
         assert!(c.uncontrolled.is_empty() && c.locked.is_empty());
         set_mass(&mut c, "Hips", 12.5);
-        assert_eq!(mass(&c, "Hips"), 12.5);
-        assert_eq!(mass(&c, "Head"), DEFAULT_MASS);
+        assert_eq!(mass(&c, "Hips", None), 12.5);
+        assert_eq!(mass(&c, "Head", None), DEFAULT_MASS);
         set_mass(&mut c, "Hips", DEFAULT_MASS);
         assert!(c.masses.is_empty());
+    }
+
+    #[test]
+    fn an_unset_mass_is_the_one_the_run_used() {
+        // Under `torque` a thigh weighs de Leva's share, not 1 kg: that is what the row shows
+        // until a mass is set, and a mass of 1 kg set there is kept (it is not the default).
+        let mut c = SimConfig { controller: ControllerKind::Torque, ..SimConfig::default() };
+        assert_eq!(mass(&c, "LeftUpLeg", Some(Some(7.0))), 7.0);
+        set_mass(&mut c, "LeftUpLeg", 7.5);
+        assert_eq!(mass(&c, "LeftUpLeg", Some(Some(7.0))), 7.5);
+        set_mass(&mut c, "LeftUpLeg", DEFAULT_MASS);
+        assert_eq!(mass(&c, "LeftUpLeg", Some(Some(7.0))), DEFAULT_MASS);
+        // A zero-length joint has no body: it adds no mass unless one is set.
+        assert_eq!(mass(&c, "LHipJoint", Some(None)), 0.0);
+        assert_eq!(mass(&c, "LHipJoint", None), DEFAULT_MASS);
     }
 }

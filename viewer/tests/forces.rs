@@ -39,6 +39,13 @@ fn a_torque_walk_has_a_residual_per_frame_and_the_ground_carries_the_weight() {
     let frame = forces.frames[1].expect("a stepped frame");
     assert!(frame.feet.y < frame.root.y - 0.5, "feet {} root {}", frame.feet, frame.root);
     assert_eq!(forces.arrows(1).len(), 2);
+    // The settings panel shows each body's mass as the run had it: de Leva's shares of 70 kg
+    // here (a thigh far above the 1 kg of the paper's bodies), summing to the figure's mass.
+    let thigh = playback.joint_names.iter().position(|n| n == "LeftLeg").expect("the thigh's joint");
+    let thigh_mass = playback.joint_masses[thigh].expect("the thigh has a body");
+    assert!((5.0..15.0).contains(&thigh_mass), "thigh {thigh_mass} kg");
+    let total: f64 = playback.joint_masses.iter().flatten().sum();
+    assert!((total - run.output.info.body_mass).abs() < 0.5, "{total} kg against {} kg", run.output.info.body_mass);
 }
 
 #[test]

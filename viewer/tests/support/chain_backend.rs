@@ -121,6 +121,7 @@ impl ChainBackend {
             diverged_at: (kf > DIVERGE_KF).then_some(self.frames / 2),
             floor_height: Some(0.0),
             forces: None,
+            joint_masses: Vec::new(),
         }
     }
 }
