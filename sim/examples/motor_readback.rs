@@ -15,26 +15,23 @@ use rapier3d::prelude::*;
 
 fn main() {
     for substeps in [1usize, 2, 4, 8] {
-        let mut bodies = RigidBodySet::new();
-        let mut colliders = ColliderSet::new();
-        let mut joints = ImpulseJointSet::new();
+        let params = IntegrationParameters { dt: 1.0 / 120.0, num_solver_iterations: substeps, ..Default::default() };
+        let mut world = PhysicsWorld { gravity: Vec3::ZERO, integration_parameters: params, ..PhysicsWorld::default() };
         let half = Vec3::new(0.0, 0.2, 0.0);
         let bend = glam::Quat::from_rotation_z(0.7);
-        let a = bodies.insert(RigidBodyBuilder::fixed());
-        let b = bodies.insert(RigidBodyBuilder::dynamic().pose(Pose::from_parts(bend * half, bend)).can_sleep(false));
-        colliders.insert_with_parent(ColliderBuilder::capsule_y(0.2, 0.03).density(1000.0), b, &mut bodies);
+        let a = world.insert_body(RigidBodyBuilder::fixed());
+        let b = world.insert_body(RigidBodyBuilder::dynamic().pose(Pose::from_parts(bend * half, bend)).can_sleep(false));
+        world.insert_collider(ColliderBuilder::capsule_y(0.2, 0.03).density(1000.0), Some(b));
+        world.bodies[b].recompute_mass_properties_from_colliders(&world.colliders);
         let mut joint: GenericJoint = SphericalJointBuilder::new().local_anchor1(Vec3::ZERO).local_anchor2(-half).into();
         for axis in [JointAxis::AngX, JointAxis::AngY, JointAxis::AngZ] {
             joint.set_motor(axis, 0.0, 0.0, 20.0, 1.0);
             joint.set_motor_model(axis, MotorModel::ForceBased);
         }
-        let jh = joints.insert(a, b, joint, true);
-        let params = IntegrationParameters { dt: 1.0 / 120.0, num_solver_iterations: substeps, ..Default::default() };
-        let (mut pipeline, mut islands, mut broad, mut narrow) =
-            (PhysicsPipeline::new(), IslandManager::new(), BroadPhaseBvh::new(), NarrowPhase::new());
-        let (mut multibody, mut soft, mut ccd) = (MultibodyJointSet::new(), SoftBodySet::new(), CCDSolver::new());
-        let momentum = |bodies: &RigidBodySet| {
-            let rb = &bodies[b];
+        let link = world.insert_impulse_joint(a, b, joint);
+        // The capsule's angular momentum about the fixed anchor (the origin).
+        let momentum = |world: &PhysicsWorld| {
+            let rb = &world.bodies[b];
             let local = &rb.mass_properties().local_mprops;
             let frame = *rb.rotation() * local.principal_inertia_local_frame;
             let spin = frame * (local.principal_inertia() * (frame.inverse() * rb.angvel()));
@@ -42,33 +39,15 @@ fn main() {
         };
         print!("substeps {substeps}: ");
         for step in 0..6 {
-            let before = momentum(&bodies);
-            pipeline.step(
-                Vec3::ZERO,
-                &params,
-                &mut islands,
-                &mut broad,
-                &mut narrow,
-                &mut bodies,
-                &mut colliders,
-                &mut joints,
-                &mut multibody,
-                &mut soft,
-                &mut ccd,
-                &(),
-                &(),
-            );
-            let measured = (momentum(&bodies) - before) / params.dt;
-            let j = &joints.get(jh).unwrap().data;
+            let before = momentum(&world);
+            world.step();
+            let measured = (momentum(&world) - before) / params.dt;
+            let j = &world.impulse_joints.get(link).expect("the link").data;
             let frame = j.local_frame1.rotation;
             let impulse: Vec3 = [JointAxis::AngX, JointAxis::AngY, JointAxis::AngZ]
                 .into_iter()
-                .enumerate()
-                .map(|(i, axis)| {
-                    let mut e = Vec3::ZERO;
-                    e[i] = 1.0;
-                    frame * e * j.motors[axis as usize].impulse
-                })
+                .zip(Vec3::AXES)
+                .map(|(axis, e)| frame * e * j.motors[axis as usize].impulse)
                 .sum();
             if step % 2 == 1 {
                 print!(
