@@ -342,6 +342,20 @@ impl BodyPlan {
         Ok(BodyPlan { bodies, links, reference, body_of_joint })
     }
 
+    /// Each joint's own mass, the one `[masses]` sets for it: its bone's capsule (or a root
+    /// sphere), a compound's branch, or for a joint without a body of its own the point mass
+    /// set there; `None` where a bodiless joint adds none.
+    pub fn joint_masses(&self, setup: &RunSetup) -> Vec<Option<f64>> {
+        let mut out: Vec<Option<f64>> = self.body_of_joint.iter().enumerate().map(|(j, b)| b.map_or(setup.joints[j].mass, |_| None)).collect();
+        for b in &self.bodies {
+            out[b.joint] = Some(b.shape_mass);
+            for br in &b.branches {
+                out[br.joint] = Some(br.mass);
+            }
+        }
+        out
+    }
+
     /// The body at the capture's root joint (joint 0).
     pub fn root_body(&self) -> Option<usize> {
         self.body_of_joint.first().copied().flatten()

@@ -168,7 +168,8 @@ pub struct SimConfig {
     /// segment fractions (where `masses` gives none).
     pub body_mass: f64,
     /// `torque` only: the largest joint torque any link may apply, feed-forward and motor
-    /// feedback together (N·m in metres); `None`: no limit.
+    /// feedback together (N·m in metres; a locked link's lock is not limited); `None`: no
+    /// limit.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub torque_limit: Option<f64>,
     /// `torque` only: per-joint torque limits (N·m) by the name of the joint where the link

@@ -118,6 +118,8 @@ pub struct RunOutput {
     pub momenta: Vec<Vec<(Vec3, Vec3)>>,
     /// Masses of the bodies, in body order, and the joint each belongs to.
     pub bodies: Vec<(usize, f64)>,
+    /// Each joint's own mass, the one `[masses]` would set (see [`crate::BodyPlan::joint_masses`]).
+    pub joint_masses: Vec<Option<f64>>,
     /// `[frame]` ground reaction, external wrench and joint torques, from the second frame on
     /// (with `trace`).
     pub physics: Vec<FramePhysics>,
@@ -184,11 +186,11 @@ pub fn run(capture: &PreparedCapture, config: &SimConfig, record: Record) -> Res
 pub fn run_with_progress(capture: &PreparedCapture, config: &SimConfig, record: Record, progress: &dyn Fn(f32)) -> Result<RunOutput, ConfigError> {
     let started = std::time::Instant::now();
     let setup = RunSetup::new(config, capture)?;
-    // The `torque` law's feed-forward comes from smoothed targets; errors stay measured
-    // against the capture itself.
-    let smoothed = setup.torque.as_ref().filter(|t| t.smoothing > 0.0).map(|t| SmoothedMotion::new(capture, t.smoothing));
-    let source = TargetSource { capture, smoothed: smoothed.as_ref() };
     let cuts = find_cuts(capture, setup.frames.clone(), capture.figure_height());
+    // The `torque` law's feed-forward comes from smoothed targets, each stretch between cuts
+    // on its own; errors stay measured against the capture itself.
+    let smoothed = setup.torque.as_ref().filter(|t| t.smoothing > 0.0).map(|t| SmoothedMotion::new(capture, t.smoothing, &cuts));
+    let source = TargetSource { capture, smoothed: smoothed.as_ref() };
     let velocities = joint_velocities(&source, &setup, &cuts);
     let n = capture.joint_count();
     let frame = |k: usize| JointFrame {
@@ -209,6 +211,7 @@ pub fn run_with_progress(capture: &PreparedCapture, config: &SimConfig, record: 
         positions: Vec::new(),
         momenta: Vec::new(),
         bodies: sim.plan().bodies.iter().map(|b| (b.joint, b.mass())).collect(),
+        joint_masses: sim.plan().joint_masses(sim.setup()),
         physics: Vec::new(),
     };
     let keep = |sim: &Simulation, out: &mut RunOutput| {

@@ -357,10 +357,11 @@ impl Simulation {
         let contacts = law.contact_points(&self.plan, &poses, &now, &ahead, self.dt);
         let step = law.step(&needs, &link_points, &contacts);
         // A limited link's motors get what its feed-forward leaves of the limit, so that the
-        // two together stay within it.
+        // two together stay within it; it is shared over their axes as they pulled last step.
         for (l, torque) in step.link_torques.iter().enumerate() {
             if let Some(limit) = law.link_limit(l) {
-                self.world.set_link_motor_cap(l, ((limit - torque.length()).max(0.0) / 3f64.sqrt()) as f32);
+                let towards = self.world.link_motor_torque(l);
+                self.world.set_link_motor_cap(l, (limit - torque.length()).max(0.0) as f32, towards);
             }
         }
         let controls = step.controls.iter().map(|(f, t)| (f.as_vec3(), t.as_vec3())).collect();
@@ -376,6 +377,11 @@ impl Simulation {
         self.physics.joint_torques.iter_mut().for_each(|t| *t = 0.0);
         for (l, link) in self.plan.links.iter().enumerate() {
             let total = (self.last_link_torques[l] + self.world.link_motor_torque(l).as_dvec3()).length();
+            // A diverging step's motors can come back non-finite: the run stops there, and
+            // the metrics keep the torques before it.
+            if !total.is_finite() {
+                continue;
+            }
             let limited = self.last_limited[l] || self.world.link_motor_saturated(l);
             self.wrench.push_joint_torque(link.joint, total, limited);
             self.physics.joint_torques[link.joint] += total;

@@ -28,30 +28,39 @@ impl SmoothedMotion {
     /// continued by point reflection about the end frame (`2·x₀ − xᵢ`, and `q₀·qᵢ⁻¹·q₀` for an
     /// orientation): the "odd" padding of signal processing, so a steady motion keeps its speed
     /// and place right up to the first and last frames. A window that only shrank there would
-    /// put the first frame ahead of the capture and start the figure nearly still (0.8 σ of
-    /// travel: 4 cm on a CMU walk, which the torque law then had to catch up in a lunge).
-    pub fn new(capture: &PreparedCapture, sigma_seconds: f64) -> SmoothedMotion {
+    /// put the first frame ahead of the capture (by about 0.8 σ of travel, 2 cm on a CMU walk)
+    /// and start the figure nearly still, 4 cm behind after ten frames, which the torque law
+    /// then had to catch up in a lunge.
+    ///
+    /// `cuts` (motion frames where the capture jumps, see [`crate::cuts`], ascending) end one
+    /// stretch and start the next: each is smoothed on its own, with its own ends, so no frame
+    /// is averaged with one across a jump.
+    pub fn new(capture: &PreparedCapture, sigma_seconds: f64, cuts: &[usize]) -> SmoothedMotion {
         let joints = capture.joint_count();
         let frames = capture.frame_count();
-        let last = frames.saturating_sub(1);
         let sigma = sigma_seconds / capture.frame_time;
-        // A reflected frame must exist: at most `last` frames each side.
-        let w = kernel(sigma.max(1e-9), last);
-        let r = (w.len() / 2) as isize;
         let mut positions = Vec::with_capacity(frames * joints);
         let mut rotations = Vec::with_capacity(frames * joints);
-        for k in 0..frames {
-            for j in 0..joints {
-                let centre = capture.rotations(k)[j];
-                let (mut p, mut q) = (DVec3::ZERO, DVec4::ZERO);
-                for (o, weight) in (-r..=r).zip(&w) {
-                    let (pi, qi) = reflected(capture, j, k as isize + o, last);
-                    p += pi * *weight;
-                    let qi = DVec4::from(qi);
-                    q += if qi.dot(DVec4::from(centre)) < 0.0 { -qi } else { qi } * *weight;
+        let bounds: Vec<usize> =
+            std::iter::once(0).chain(cuts.iter().copied().filter(|&c| c > 0 && c < frames)).chain(std::iter::once(frames)).collect();
+        for stretch in bounds.windows(2).filter(|b| b[0] < b[1]) {
+            let (first, last) = (stretch[0], stretch[1] - 1);
+            // A reflected frame must exist: at most the stretch's length each side.
+            let w = kernel(sigma.max(1e-9), last - first);
+            let r = (w.len() / 2) as isize;
+            for k in first..=last {
+                for j in 0..joints {
+                    let centre = capture.rotations(k)[j];
+                    let (mut p, mut q) = (DVec3::ZERO, DVec4::ZERO);
+                    for (o, weight) in (-r..=r).zip(&w) {
+                        let (pi, qi) = reflected(capture, j, k as isize + o, first, last);
+                        p += pi * *weight;
+                        let qi = DVec4::from(qi);
+                        q += if qi.dot(DVec4::from(centre)) < 0.0 { -qi } else { qi } * *weight;
+                    }
+                    positions.push(p);
+                    rotations.push(DQuat::from_vec4(q).normalize());
                 }
-                positions.push(p);
-                rotations.push(DQuat::from_vec4(q).normalize());
             }
         }
         SmoothedMotion { joints, positions, rotations }
@@ -68,17 +77,18 @@ impl SmoothedMotion {
     }
 }
 
-/// Joint `j`'s position and orientation at frame `i`, which may lie up to `last` frames before
-/// the first frame or after the last one: there, the point reflection of the frame as far
-/// inside about the end frame.
-fn reflected(capture: &PreparedCapture, j: usize, i: isize, last: usize) -> (DVec3, DQuat) {
+/// Joint `j`'s position and orientation at frame `i` of the stretch `first..=last`; `i` may lie
+/// up to the stretch's length before or after it: there, the point reflection of the frame as
+/// far inside about the end frame.
+fn reflected(capture: &PreparedCapture, j: usize, i: isize, first: usize, last: usize) -> (DVec3, DQuat) {
     let at = |k: usize| (capture.positions(k)[j], capture.rotations(k)[j]);
     let mirror = |end: usize, inside: usize| {
         let ((p0, q0), (pi, qi)) = (at(end), at(inside));
         (2.0 * p0 - pi, (q0 * qi.inverse() * q0).normalize())
     };
-    if i < 0 {
-        mirror(0, i.unsigned_abs())
+    let first_i = first as isize;
+    if i < first_i {
+        mirror(first, (2 * first_i - i) as usize)
     } else if i as usize > last {
         mirror(last, 2 * last - i as usize)
     } else {
@@ -94,6 +104,11 @@ mod tests {
     /// A two-joint capture walking 1.3 units per frame along x while its root turns 2° per
     /// frame about y and its leg swings on a sine, over `frames` frames.
     fn steady_walk(frames: usize) -> PreparedCapture {
+        walk_with_jump(frames, usize::MAX)
+    }
+
+    /// [`steady_walk`], its root jumping 200 units along z from frame `jump` on.
+    fn walk_with_jump(frames: usize, jump: usize) -> PreparedCapture {
         let mut text = String::from(
             "HIERARCHY\nROOT hips\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n \
              JOINT leg\n {\n  OFFSET 0 -50 0\n  CHANNELS 3 Zrotation Xrotation Yrotation\n  End Site\n  {\n   OFFSET 0 -50 0\n  }\n }\n}\n",
@@ -101,7 +116,8 @@ mod tests {
         text.push_str(&format!("MOTION\nFrames: {frames}\nFrame Time: 0.0083333\n"));
         for k in 0..frames {
             let swing = 20.0 * (k as f64 * 0.2).sin();
-            text.push_str(&format!("{} 100 0 0 0 {} {swing} 0 0\n", 1.3 * k as f64, 2.0 * k as f64));
+            let z = if k >= jump { 200.0 } else { 0.0 };
+            text.push_str(&format!("{} 100 {z} 0 0 {} {swing} 0 0\n", 1.3 * k as f64, 2.0 * k as f64));
         }
         let bvh = Bvh::parse(text.as_bytes(), "walk.bvh").unwrap();
         PreparedCapture::new(&Capture::from_bvh(bvh, CaptureOptions::default()))
@@ -110,7 +126,7 @@ mod tests {
     #[test]
     fn a_steady_motion_keeps_its_place_and_speed_up_to_the_ends() {
         let capture = steady_walk(40);
-        let smoothed = SmoothedMotion::new(&capture, 4.0 * capture.frame_time);
+        let smoothed = SmoothedMotion::new(&capture, 4.0 * capture.frame_time, &[]);
         let last = capture.frame_count() - 1;
         for k in [0, 1, 5, last - 1, last] {
             // The root moves and turns at a constant rate: smoothing leaves it where it is,
@@ -126,6 +142,24 @@ mod tests {
         }
         let mid = capture.frame_count() / 2;
         assert!(smoothed.rotations(mid)[1].angle_between(capture.rotations(mid)[1]) > 1e-3, "the swing should be smoothed");
+    }
+
+    #[test]
+    fn a_cut_ends_one_stretch_and_starts_the_next() {
+        let capture = walk_with_jump(40, 20);
+        let sigma = 4.0 * capture.frame_time;
+        let split = SmoothedMotion::new(&capture, sigma, &[20]);
+        for k in 16..24 {
+            let off = (split.positions(k)[0] - capture.positions(k)[0]).length();
+            assert!(off < 1e-9, "frame {k}: {off} units off");
+        }
+        // Smoothed across the jump, the frames beside it are pulled tens of units towards it.
+        let across = SmoothedMotion::new(&capture, sigma, &[]);
+        assert!((across.positions(19)[0] - capture.positions(19)[0]).length() > 10.0);
+        // Tiny stretches and captures smooth to themselves.
+        let short = walk_with_jump(2, 1);
+        let s = SmoothedMotion::new(&short, sigma, &[1]);
+        assert_eq!((s.positions(0)[0], s.positions(1)[0]), (short.positions(0)[0], short.positions(1)[0]));
     }
 
     #[test]

@@ -323,6 +323,8 @@ impl SkeletonWorld {
         if j.data.motor_axes.is_empty() {
             return Vec3::ZERO;
         }
+        // One substep is the step over `num_solver_iterations` while no body asks for extra
+        // solver iterations and joints are not warm-started (both hold in `SkeletonWorld`).
         let params = &self.physics.integration_parameters;
         let substep = params.dt / params.num_solver_iterations.max(1) as f32;
         let basis = *self.physics.bodies[j.body1()].rotation() * j.data.local_frame1.rotation;
@@ -331,20 +333,31 @@ impl SkeletonWorld {
         -impulse / substep
     }
 
-    /// Caps each of link `k`'s motor axes at `max_torque` (N·m in simulation units; `f32::MAX`
-    /// for no cap). With `T/√3` per axis the motors' torque is at most `T` in any direction.
-    pub fn set_link_motor_cap(&mut self, k: usize, max_torque: f32) {
+    /// Caps link `k`'s motors so that their torque is at most `budget` (N·m in simulation
+    /// units) in any direction: each axis gets a share `budget·w_i/|w|`, `w_i` the part of
+    /// `towards` (world axes, e.g. the motors' last torque) along the axis, at least a tenth of
+    /// `|towards|` (equal shares when it is zero). The shares' squares sum to `budget²`, so the
+    /// motors can use the whole budget along `towards`.
+    pub fn set_link_motor_cap(&mut self, k: usize, budget: f32, towards: Vec3) {
+        let parent_rotation = {
+            let Some(j) = self.physics.impulse_joints.get(self.links[k]) else { return };
+            if j.data.motor_axes.is_empty() {
+                return;
+            }
+            *self.physics.bodies[j.body1()].rotation()
+        };
         let Some(j) = self.physics.impulse_joints.get_mut(self.links[k], false) else { return };
-        if j.data.motor_axes.is_empty() {
-            return;
-        }
-        for axis in ANGULAR_AXES {
-            j.data.set_motor_max_force(axis, max_torque);
+        let basis = parent_rotation * j.data.local_frame1.rotation;
+        let floor = 0.1 * towards.length();
+        let w = Vec3::from_array(std::array::from_fn(|i| (basis * Vec3::AXES[i]).dot(towards).abs().max(floor)));
+        let shares = if w.length() > 0.0 { w / w.length() } else { Vec3::splat(1.0 / 3f32.sqrt()) };
+        for (i, axis) in ANGULAR_AXES.into_iter().enumerate() {
+            j.data.set_motor_max_force(axis, budget * shares[i]);
         }
     }
 
-    /// True when one of link `k`'s motor axes was held at its cap in the last step's last
-    /// substep.
+    /// True when one of link `k`'s motor axes was held at its cap (its share of the limit, see
+    /// [`SkeletonWorld::set_link_motor_cap`]) in the last step's last substep.
     pub fn link_motor_saturated(&self, k: usize) -> bool {
         let Some(j) = self.physics.impulse_joints.get(self.links[k]) else { return false };
         let params = &self.physics.integration_parameters;

@@ -256,6 +256,30 @@ fn a_torque_limit_holds_the_motors_too() {
     assert!(hand > 30.0 && hand_free < 3.0, "hand {hand} mm limited, {hand_free} mm free");
 }
 
+/// Each joint's own mass is the one `[masses]` sets for it (what the viewer's mass column
+/// shows and edits): a point mass on a bodiless joint is that joint's, not added to the body
+/// it rides on.
+#[test]
+fn each_joint_reports_its_own_mass() {
+    let capture = fixture("02_01");
+    let mut config = torque(true);
+    config.frames = Some([1, 3]);
+    let plain = run(&capture, &config, Record::default()).unwrap();
+    config.masses.insert("LHipJoint".into(), 20.0);
+    let heavy = run(&capture, &config, Record::default()).unwrap();
+    let index = |name: &str| capture.names.iter().position(|n| n == name).unwrap();
+    let (hips, lhip) = (index("Hips"), index("LHipJoint"));
+    assert_eq!(plain.joint_masses[lhip], None, "a zero-length joint adds no mass unless set");
+    assert_eq!(heavy.joint_masses[lhip], Some(20.0));
+    assert_eq!(heavy.joint_masses[hips], plain.joint_masses[hips], "the pelvis keeps its own share");
+    // The body carrying both weighs their sum.
+    let root_body = |out: &mocapsim_sim::RunOutput| out.bodies.iter().find(|(j, _)| *j == hips).unwrap().1;
+    assert!((root_body(&heavy) - root_body(&plain) - 20.0).abs() < 1e-9);
+    // Every joint's own mass sums to the figure's.
+    let total: f64 = plain.joint_masses.iter().flatten().sum();
+    assert!((total - plain.info.body_mass).abs() < 1e-6, "{total} against {}", plain.info.body_mass);
+}
+
 #[test]
 fn a_fall_stops_only_a_torque_run() {
     let capture = fixture("141_02");

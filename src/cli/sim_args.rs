@@ -149,7 +149,7 @@ pub struct SimArgs {
     /// torque: the figure's mass in kg, split by de Leva's segment fractions.
     #[arg(long, value_name = "KG")]
     pub body_mass: Option<f64>,
-    /// torque: the largest torque any joint may apply (feed-forward and motor feedback together), N·m [default: no limit].
+    /// torque: the largest torque any joint may apply (feed-forward and motor feedback together; not a locked joint's lock), N·m [default: no limit].
     #[arg(long, value_name = "N·m")]
     pub max_torque: Option<f64>,
     /// torque: standard deviation of the targets' Gaussian smoothing, seconds; 0 turns it off [default: 1/60].

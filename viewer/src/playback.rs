@@ -32,8 +32,9 @@ pub struct Playback {
     pub floor_height: Option<f32>,
     /// The run's residual and ground forces per frame; `None` when the simulator gave none.
     pub forces: Option<RunForces>,
-    /// Per joint, the mass (kg) the run gave the body at that joint (`None` where the joint has
-    /// no body of its own); empty when the simulator gave none.
+    /// Per joint, its own mass (kg) in the run: its bone's, a compound branch's, or a point mass
+    /// set on a joint without a body (`None`: such a joint adds none); empty when the simulator
+    /// gave none.
     pub joint_masses: Vec<Option<f64>>,
 }
 

@@ -85,11 +85,12 @@ pub fn mass(config: &SimConfig, joint: &str, run: Option<Option<f64>>) -> f64 {
     })
 }
 
-/// Sets the mass of `joint`'s body. Under `pd` and `paper`, whose bodies weigh
-/// [`DEFAULT_MASS`] unless set, that mass removes the entry; under `torque` (de Leva's shares
-/// unless set) every value set is kept.
-pub fn set_mass(config: &mut SimConfig, joint: &str, mass: f64) {
-    if mass == DEFAULT_MASS && config.controller != ControllerKind::Torque {
+/// Sets the mass of `joint`'s body (`has_body`), or the point mass of a joint without one.
+/// Under `pd` and `paper`, whose bodies weigh [`DEFAULT_MASS`] unless set, that mass on a body
+/// removes the entry; every other value is kept (under `torque` a body's default is de Leva's
+/// share, and a bodiless joint's is no mass at all).
+pub fn set_mass(config: &mut SimConfig, joint: &str, mass: f64, has_body: bool) {
+    if mass == DEFAULT_MASS && has_body && config.controller != ControllerKind::Torque {
         config.masses.remove(joint);
     } else {
         config.masses.insert(joint.to_string(), mass);
@@ -157,11 +158,14 @@ mod tests {
         set_controlled(&mut c, "Head", true);
         set_locked(&mut c, "Neck", false);
         assert!(c.uncontrolled.is_empty() && c.locked.is_empty());
-        set_mass(&mut c, "Hips", 12.5);
+        set_mass(&mut c, "Hips", 12.5, true);
         assert_eq!(mass(&c, "Hips", None), 12.5);
         assert_eq!(mass(&c, "Head", None), DEFAULT_MASS);
-        set_mass(&mut c, "Hips", DEFAULT_MASS);
+        set_mass(&mut c, "Hips", DEFAULT_MASS, true);
         assert!(c.masses.is_empty());
+        // A joint without a body adds no mass unless set: 1 kg set there is a point mass.
+        set_mass(&mut c, "LHipJoint", DEFAULT_MASS, false);
+        assert_eq!(mass(&c, "LHipJoint", Some(None)), DEFAULT_MASS);
     }
 
     #[test]
@@ -170,9 +174,9 @@ mod tests {
         // until a mass is set, and a mass of 1 kg set there is kept (it is not the default).
         let mut c = SimConfig { controller: ControllerKind::Torque, ..SimConfig::default() };
         assert_eq!(mass(&c, "LeftUpLeg", Some(Some(7.0))), 7.0);
-        set_mass(&mut c, "LeftUpLeg", 7.5);
+        set_mass(&mut c, "LeftUpLeg", 7.5, true);
         assert_eq!(mass(&c, "LeftUpLeg", Some(Some(7.0))), 7.5);
-        set_mass(&mut c, "LeftUpLeg", DEFAULT_MASS);
+        set_mass(&mut c, "LeftUpLeg", DEFAULT_MASS, true);
         assert_eq!(mass(&c, "LeftUpLeg", Some(Some(7.0))), DEFAULT_MASS);
         // A zero-length joint has no body: it adds no mass unless one is set.
         assert_eq!(mass(&c, "LHipJoint", Some(None)), 0.0);

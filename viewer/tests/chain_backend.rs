@@ -40,7 +40,7 @@ fn scenario_round_trip() {
     let mut s = default_settings();
     s.kf = Some(3.5);
     s.order = Some(7);
-    mocapsim_viewer::settings::set_mass(&mut s, "link1", 2.5);
+    mocapsim_viewer::settings::set_mass(&mut s, "link1", 2.5, true);
     backend.save_scenario(&s, &path).expect("save");
     assert_eq!(backend.load_scenario(&path).expect("load"), s);
     std::fs::write(&path, "kff = 4\n").expect("write");

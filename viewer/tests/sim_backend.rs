@@ -91,7 +91,7 @@ fn scenarios_round_trip_and_never_replace_the_capture() {
     let dir = tempfile::tempdir().expect("temp dir");
     let path = dir.path().join("s.toml");
     let mut config = SimConfig { kf: Some(30.0), order: Some(5), ..SimConfig::default() };
-    settings::set_mass(&mut config, "Hips", 10.0);
+    settings::set_mass(&mut config, "Hips", 10.0, true);
     settings::set_kv_scale(&mut config, "Head", 0.5);
     settings::set_locked(&mut config, "LeftHand", true);
     backend.save_scenario(&config, &path).expect("save");

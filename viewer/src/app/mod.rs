@@ -223,8 +223,7 @@ impl ViewerApp {
 
     fn side_panel(&mut self, ui: &mut egui::Ui) {
         ui.heading("Simulation");
-        let run_masses = self.playback.as_ref().map_or(&[][..], |p| p.joint_masses.as_slice());
-        settings_panel::settings_ui(ui, &mut self.settings, &self.info.joint_names, self.info.frame_time, self.selected, run_masses);
+        settings_panel::settings_ui(ui, &mut self.settings, &self.info.joint_names, self.info.frame_time, self.selected, self.playback.as_ref());
         if let Some(e) = &self.settings_error {
             ui.colored_label(egui::Color32::from_rgb(255, 90, 80), e);
         }

@@ -3,6 +3,7 @@
 use eframe::egui;
 use mocapsim_sim::SimConfig;
 
+use crate::playback::Playback;
 use crate::settings::{self, CONTROLLERS, MODELS};
 
 /// Colour of the selected joint's name.
@@ -10,16 +11,9 @@ const SELECTED: egui::Color32 = egui::Color32::from_rgb(255, 210, 40);
 
 /// Draws the editor for `config`. `joints` are the capture's joint names (one row each),
 /// `frame_time` the capture's seconds per frame (for the controller defaults shown when a gain is
-/// unset), `selected` the selected joint (its row is marked), `run_masses` the mass the last run
-/// gave each joint's body (shown where `config` sets none; empty when unknown).
-pub fn settings_ui(
-    ui: &mut egui::Ui,
-    config: &mut SimConfig,
-    joints: &[String],
-    frame_time: f64,
-    selected: Option<usize>,
-    run_masses: &[Option<f64>],
-) {
+/// unset), `selected` the selected joint (its row is marked), `run` the last run (its masses are
+/// shown where `config` sets none).
+pub fn settings_ui(ui: &mut egui::Ui, config: &mut SimConfig, joints: &[String], frame_time: f64, selected: Option<usize>, run: Option<&Playback>) {
     egui::Grid::new("settings grid").num_columns(3).spacing([8.0, 6.0]).show(ui, |ui| {
         ui.label("Model");
         egui::ComboBox::from_id_salt("model").selected_text(config.model.name()).show_ui(ui, |ui| {
@@ -66,7 +60,9 @@ pub fn settings_ui(
             ui.label("mass");
             ui.end_row();
             for (i, name) in joints.iter().enumerate() {
-                joint_row(ui, config, name, Some(i) == selected, run_masses.get(i).copied());
+                let run_mass = run.and_then(|p| p.joint_masses.get(i).copied());
+                let has_body = run.is_none_or(|p| p.body_joint.contains(&i));
+                joint_row(ui, config, name, Some(i) == selected, run_mass, has_body);
                 ui.end_row();
             }
         });
@@ -109,7 +105,7 @@ fn default_button<T>(ui: &mut egui::Ui, value: &mut Option<T>) {
     }
 }
 
-fn joint_row(ui: &mut egui::Ui, config: &mut SimConfig, name: &str, selected: bool, run_mass: Option<Option<f64>>) {
+fn joint_row(ui: &mut egui::Ui, config: &mut SimConfig, name: &str, selected: bool, run_mass: Option<Option<f64>>, has_body: bool) {
     if selected {
         ui.colored_label(SELECTED, name);
     } else {
@@ -136,13 +132,13 @@ fn joint_row(ui: &mut egui::Ui, config: &mut SimConfig, name: &str, selected: bo
     let mut mass = settings::mass(config, name, run_mass);
     let drag = egui::DragValue::new(&mut mass).speed(0.05).range(0.001..=1.0e4).clamp_existing_to_range(false).max_decimals(3).suffix(" kg");
     let response = ui.add(drag);
-    let response = if run_mass == Some(None) {
+    let response = if !has_body {
         response.on_hover_text("No body of its own (a zero-length bone): a mass set here is added as a point mass where it sits")
     } else {
         response
     };
     if response.changed() {
-        settings::set_mass(config, name, mass);
+        settings::set_mass(config, name, mass, has_body);
     }
 }
 

@@ -41,12 +41,7 @@ pub fn playback_from_run(prepared: &PreparedCapture, out: &RunOutput, space: &Re
     let body_joint = out.poses[0].iter().flat_map(|pose| body_shapes(pose, space)).map(|(j, _)| j).collect();
     let bones = prepared.parent.iter().enumerate().filter_map(|(child, parent)| parent.map(|p| (p, child))).collect();
     let forces = run_forces(prepared, out, space, &ghost)?;
-    let mut joint_masses = vec![None; prepared.joint_count()];
-    for &(joint, mass) in &out.bodies {
-        if let Some(m) = joint_masses.get_mut(joint) {
-            *m = Some(mass);
-        }
-    }
+    let joint_masses = out.joint_masses.clone();
     let playback = Playback {
         frame_time: prepared.frame_time,
         first_frame,
