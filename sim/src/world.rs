@@ -290,16 +290,16 @@ impl SkeletonWorld {
         self.links.len()
     }
 
+    /// The orientation of link `k`'s parent body, when the link has motors.
+    fn motorised_parent_rotation(&self, k: usize) -> Option<Quat> {
+        let j = self.physics.impulse_joints.get(self.links[k])?;
+        (!j.data.motor_axes.is_empty()).then(|| *self.physics.bodies[j.body1()].rotation())
+    }
+
     /// Aims link `k`'s motors (if it has them) at the child's orientation `relative` in the
     /// parent's frame, turning at `angular_velocity` (world) relative to the parent.
     pub fn set_link_target(&mut self, k: usize, relative: Quat, angular_velocity: Vec3) {
-        let parent_rotation = {
-            let Some(j) = self.physics.impulse_joints.get(self.links[k]) else { return };
-            if j.data.motor_axes.is_empty() {
-                return;
-            }
-            *self.physics.bodies[j.body1()].rotation()
-        };
+        let Some(parent_rotation) = self.motorised_parent_rotation(k) else { return };
         let Some(j) = self.physics.impulse_joints.get_mut(self.links[k], false) else { return };
         let anchor = j.data.local_frame1.translation;
         j.data.set_local_frame1(Pose::from_parts(anchor, relative));
@@ -339,13 +339,7 @@ impl SkeletonWorld {
     /// `|towards|` (equal shares when it is zero). The shares' squares sum to `budget²`, so the
     /// motors can use the whole budget along `towards`.
     pub fn set_link_motor_cap(&mut self, k: usize, budget: f32, towards: Vec3) {
-        let parent_rotation = {
-            let Some(j) = self.physics.impulse_joints.get(self.links[k]) else { return };
-            if j.data.motor_axes.is_empty() {
-                return;
-            }
-            *self.physics.bodies[j.body1()].rotation()
-        };
+        let Some(parent_rotation) = self.motorised_parent_rotation(k) else { return };
         let Some(j) = self.physics.impulse_joints.get_mut(self.links[k], false) else { return };
         let basis = parent_rotation * j.data.local_frame1.rotation;
         let floor = 0.1 * towards.length();
