@@ -202,7 +202,7 @@ impl SkeletonWorld {
                     let relative = initial[link.parent].rotation.inverse() * initial[link.child].rotation;
                     joint.set_local_frame1(Pose::from_parts(link.parent_anchor, relative));
                     let inertia = link_motor_inertia(&plan.bodies[link.child]);
-                    for axis in [JointAxis::AngX, JointAxis::AngY, JointAxis::AngZ] {
+                    for axis in ANGULAR_AXES {
                         joint.set_motor(axis, 0.0, 0.0, stiffness * inertia, damping * inertia);
                         joint.set_motor_model(axis, MotorModel::ForceBased);
                     }
@@ -296,6 +296,21 @@ impl SkeletonWorld {
         (!j.data.motor_axes.is_empty()).then(|| *self.physics.bodies[j.body1()].rotation())
     }
 
+    /// The world orientation of link `k`'s motor axes (its parent-side joint frame), when the
+    /// link has motors.
+    fn motor_basis(&self, k: usize) -> Option<Quat> {
+        let parent_rotation = self.motorised_parent_rotation(k)?;
+        Some(parent_rotation * self.physics.impulse_joints.get(self.links[k])?.data.local_frame1.rotation)
+    }
+
+    /// The length of one solver substep (s). One substep is the step over
+    /// `num_solver_iterations` while no body asks for extra solver iterations and joints are not
+    /// warm-started (both hold in `SkeletonWorld`).
+    fn substep_dt(&self) -> f32 {
+        let params = &self.physics.integration_parameters;
+        params.dt / params.num_solver_iterations.max(1) as f32
+    }
+
     /// Aims link `k`'s motors (if it has them) at the child's orientation `relative` in the
     /// parent's frame, turning at `angular_velocity` (world) relative to the parent.
     pub fn set_link_target(&mut self, k: usize, relative: Quat, angular_velocity: Vec3) {
@@ -304,10 +319,8 @@ impl SkeletonWorld {
         let anchor = j.data.local_frame1.translation;
         j.data.set_local_frame1(Pose::from_parts(anchor, relative));
         let basis = parent_rotation * relative;
-        for (i, axis) in [JointAxis::AngX, JointAxis::AngY, JointAxis::AngZ].into_iter().enumerate() {
+        for (axis, e) in ANGULAR_AXES.into_iter().zip(Vec3::AXES) {
             let m = j.data.motors[axis as usize];
-            let mut e = Vec3::ZERO;
-            e[i] = 1.0;
             j.data.set_motor(axis, 0.0, (basis * e).dot(angular_velocity), m.stiffness, m.damping);
         }
     }
@@ -319,18 +332,10 @@ impl SkeletonWorld {
     /// --example motor_readback`), 15 % rms on a walk's leaf links (the test in
     /// `sim/src/simulation.rs`).
     pub fn link_motor_torque(&self, k: usize) -> Vec3 {
-        let Some(j) = self.physics.impulse_joints.get(self.links[k]) else { return Vec3::ZERO };
-        if j.data.motor_axes.is_empty() {
-            return Vec3::ZERO;
-        }
-        // One substep is the step over `num_solver_iterations` while no body asks for extra
-        // solver iterations and joints are not warm-started (both hold in `SkeletonWorld`).
-        let params = &self.physics.integration_parameters;
-        let substep = params.dt / params.num_solver_iterations.max(1) as f32;
-        let basis = *self.physics.bodies[j.body1()].rotation() * j.data.local_frame1.rotation;
-        let impulse: Vec3 = ANGULAR_AXES.iter().enumerate().map(|(i, &axis)| basis * Vec3::AXES[i] * j.data.motors[axis as usize].impulse).sum();
+        let (Some(basis), Some(j)) = (self.motor_basis(k), self.physics.impulse_joints.get(self.links[k])) else { return Vec3::ZERO };
+        let impulse: Vec3 = ANGULAR_AXES.into_iter().zip(Vec3::AXES).map(|(axis, e)| basis * e * j.data.motors[axis as usize].impulse).sum();
         // The impulse is the parent's side of the pair: the child gets the opposite.
-        -impulse / substep
+        -impulse / self.substep_dt()
     }
 
     /// Caps link `k`'s motors so that their torque is at most `budget` (N·m in simulation
@@ -339,12 +344,11 @@ impl SkeletonWorld {
     /// `|towards|` (equal shares when it is zero). The shares' squares sum to `budget²`, so the
     /// motors can use the whole budget along `towards`.
     pub fn set_link_motor_cap(&mut self, k: usize, budget: f32, towards: Vec3) {
-        let Some(parent_rotation) = self.motorised_parent_rotation(k) else { return };
-        let Some(j) = self.physics.impulse_joints.get_mut(self.links[k], false) else { return };
-        let basis = parent_rotation * j.data.local_frame1.rotation;
+        let Some(basis) = self.motor_basis(k) else { return };
         let floor = 0.1 * towards.length();
         let w = Vec3::from_array(std::array::from_fn(|i| (basis * Vec3::AXES[i]).dot(towards).abs().max(floor)));
         let shares = if w.length() > 0.0 { w / w.length() } else { Vec3::splat(1.0 / 3f32.sqrt()) };
+        let Some(j) = self.physics.impulse_joints.get_mut(self.links[k], false) else { return };
         for (i, axis) in ANGULAR_AXES.into_iter().enumerate() {
             j.data.set_motor_max_force(axis, budget * shares[i]);
         }
@@ -354,8 +358,7 @@ impl SkeletonWorld {
     /// [`SkeletonWorld::set_link_motor_cap`]) in the last step's last substep.
     pub fn link_motor_saturated(&self, k: usize) -> bool {
         let Some(j) = self.physics.impulse_joints.get(self.links[k]) else { return false };
-        let params = &self.physics.integration_parameters;
-        let substep = params.dt / params.num_solver_iterations.max(1) as f32;
+        let substep = self.substep_dt();
         ANGULAR_AXES.iter().any(|&axis| {
             let m = j.data.motors[axis as usize];
             m.max_force < f32::MAX && m.impulse.abs() >= 0.999 * m.max_force * substep
