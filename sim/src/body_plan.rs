@@ -18,6 +18,10 @@
 //!   body starting there: spherical, or fixed when `a` is locked or has no rotation channels
 //!   (the capture says it never rotates).
 //!
+//! **A ground-level mover root** (iClone's `RL_BoneRoot`; see [`crate::mover_root`]) gets no
+//! body: the joint it carries starts the figure as a floating joint does, and the mover is
+//! measured at that joint's point plus the capture's offset between them.
+//!
 //! **Zero-length bones** (a joint sitting on its parent, like CMU's LHipJoint, LowerBack or
 //! LeftShoulder) get no body: a capsule of length zero would be a degenerate body with no
 //! orientation to track. Such a joint lives on the body its parent's point lives on; its
@@ -223,8 +227,11 @@ pub struct BodyPlan {
     pub links: Vec<LinkSpec>,
     /// Each joint's reference point.
     pub reference: Vec<RefPoint>,
-    /// The body of each joint, `None` for zero-length joints.
+    /// The body of each joint, `None` for zero-length joints and a mover root.
     pub body_of_joint: Vec<Option<usize>>,
+    /// The figure's root joint: the capture's root (joint 0), or the joint a ground-level mover
+    /// root carries (see [`crate::mover_root`]).
+    pub root_joint: usize,
 }
 
 impl BodyPlan {
@@ -235,7 +242,9 @@ impl BodyPlan {
         let scale = setup.space.scale;
         let radius = setup.body_radius as f32;
         let min_len = ZERO_LENGTH_FRACTION * setup.figure_height;
-        let merged = |j: usize| capture.parent[j].is_some() && !capture.floating[j] && capture.bone_offset[j].length() * scale < min_len;
+        // A mover root's carrier starts the figure, as a floating joint does.
+        let floating = |j: usize| capture.floating[j] || setup.mover_carrier == Some(j);
+        let merged = |j: usize| capture.parent[j].is_some() && !floating(j) && capture.bone_offset[j].length() * scale < min_len;
         let mut bodies: Vec<BodySpec> = Vec::new();
         let mut body_of_joint = vec![None; n];
         let mut reference = Vec::with_capacity(n);
@@ -245,6 +254,12 @@ impl BodyPlan {
         // Parents precede children, so a joint's parent point is known when it is reached.
         for j in 0..n {
             let mass = setup.joints[j].mass;
+            if let (0, Some(carrier)) = (j, setup.mover_carrier) {
+                check_mover_root(capture, setup, carrier)?;
+                // Its point is set once the carrier's body exists.
+                reference.push(RefPoint { body: 0, local: Vec3::ZERO });
+                continue;
+            }
             if merged(j) {
                 let parent = capture.parent[j].expect("merged joints have a parent");
                 let host: RefPoint = reference[parent];
@@ -271,7 +286,7 @@ impl BodyPlan {
             }
             let base = match setup.model {
                 BodyModel::Independent => None,
-                BodyModel::Skeleton | BodyModel::Constrained if capture.floating[j] => None,
+                BodyModel::Skeleton | BodyModel::Constrained if floating(j) => None,
                 BodyModel::Skeleton | BodyModel::Constrained => capture.parent[j],
             };
             if let Some((a, body)) = base.and_then(|a| Some((a, started_at[a]?))) {
@@ -333,13 +348,23 @@ impl BodyPlan {
         };
         // After the links, which join a zero-length joint's bones at its parent's point.
         place_zero_length_joints(&mut reference, &bodies, &started_at, capture, scale, merged);
+        let root_joint = setup.mover_carrier.unwrap_or(0);
+        if let Some(carrier) = setup.mover_carrier {
+            // The mover is measured at its carrier's point plus the capture's offset
+            // (`Simulation` adds it); a mass set for it sits at the carrier.
+            reference[0] = reference[carrier];
+            if let Some(m) = setup.joints[0].mass {
+                let host = reference[carrier];
+                add_point_mass(&mut bodies[host.body], host.local, m);
+            }
+        }
         if let Some(torque) = &setup.torque {
             anthropometric_masses(&mut bodies, capture, setup, torque.body_mass);
             for b in bodies.iter_mut() {
                 b.heel = heel_point(b, capture, setup);
             }
         }
-        Ok(BodyPlan { bodies, links, reference, body_of_joint })
+        Ok(BodyPlan { bodies, links, reference, body_of_joint, root_joint })
     }
 
     /// Each joint's own mass, the one `[masses]` sets for it: its bone's capsule (or a root
@@ -356,10 +381,32 @@ impl BodyPlan {
         out
     }
 
-    /// The body at the capture's root joint (joint 0).
+    /// The body at the figure's root joint ([`BodyPlan::root_joint`]).
     pub fn root_body(&self) -> Option<usize> {
-        self.body_of_joint.first().copied().flatten()
+        self.body_of_joint.get(self.root_joint).copied().flatten()
     }
+}
+
+/// Fails when a ground-level mover root is named where a body is needed (it has none: the
+/// joint it carries, `carrier`, is the figure's root).
+fn check_mover_root(capture: &PreparedCapture, setup: &RunSetup, carrier: usize) -> Result<(), ConfigError> {
+    let no_body = |key: &str| ConfigError::Invalid {
+        key: key.to_string(),
+        message: format!(
+            "joint `{}` has no body of its own: it is a ground-level mover under the figure, which `{}` carries; name `{}` instead",
+            capture.names[0], capture.names[carrier], capture.names[carrier]
+        ),
+    };
+    if !setup.joints[0].controlled {
+        return Err(no_body("uncontrolled"));
+    }
+    if setup.joints[0].locked {
+        return Err(no_body("locked"));
+    }
+    if setup.scales.iter().any(|s| s.joint == 0) {
+        return Err(no_body("scale"));
+    }
+    Ok(())
 }
 
 /// Adds joint `j`'s bone to `body`, the body of the bones leaving `j`'s parent (a compound), and

@@ -107,16 +107,16 @@ fn extent(points: &[DVec3], e: DVec3) -> f64 {
     hi - lo
 }
 
-/// The stance points of motion frames `frames`: per frame, the lowest joint when it moves
-/// slower than [`STANCE_SPEED`] (file units).
-fn stance_points(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>, metres_per_unit: f64) -> Vec<DVec3> {
+/// The stance points of motion frames `frames`: per frame, the lowest figure joint (see
+/// [`FloorJoints`]) when it moves slower than [`STANCE_SPEED`] (file units).
+fn stance_points(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>, metres_per_unit: f64, joints: FloorJoints) -> Vec<DVec3> {
     let u = up.vector();
     let limit = STANCE_SPEED / metres_per_unit * capture.frame_time;
     let last = capture.frame_count().saturating_sub(1);
     frames
         .filter_map(|k| {
             let p = capture.positions(k);
-            let (j, low) = p.iter().enumerate().min_by(|a, b| a.1.dot(u).total_cmp(&b.1.dot(u)))?;
+            let (j, low) = p.iter().enumerate().skip(joints.first()).min_by(|a, b| a.1.dot(u).total_cmp(&b.1.dot(u)))?;
             let (a, b) = (k.saturating_sub(1), (k + 1).min(last));
             let step = (capture.positions(b)[j] - capture.positions(a)[j]) / (b - a).max(1) as f64;
             (step.length() < limit).then_some(*low)
@@ -161,8 +161,8 @@ fn fit_line(points: &[DVec3], u: DVec3, e1: DVec3) -> Option<(f64, f64, f64)> {
 
 /// The floor through the feet's stance points over motion frames `frames`, or `None` when
 /// there are fewer than [`MIN_STANCE_POINTS`].
-pub fn fit_stance(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>, metres_per_unit: f64) -> Option<FloorPlane> {
-    let mut points = stance_points(capture, up, frames, metres_per_unit);
+pub fn fit_stance(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>, metres_per_unit: f64, joints: FloorJoints) -> Option<FloorPlane> {
+    let mut points = stance_points(capture, up, frames, metres_per_unit, joints);
     if points.len() < MIN_STANCE_POINTS {
         return None;
     }
@@ -203,19 +203,52 @@ pub fn fit_stance(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>, m
     Some(plane)
 }
 
-/// The height along `up` of the lowest joint over motion frames `frames` (file units).
-pub fn lowest_joint_height(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>) -> f64 {
+/// The height along `up` of the lowest figure joint over motion frames `frames` (file units).
+pub fn lowest_joint_height(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>, joints: FloorJoints) -> f64 {
     let u = up.vector();
-    frames.flat_map(|k| capture.positions(k).iter().map(move |p| p.dot(u))).fold(f64::INFINITY, f64::min)
+    frames.flat_map(|k| capture.positions(k)[joints.first()..].iter().map(move |p| p.dot(u))).fold(f64::INFINITY, f64::min)
 }
 
-/// The floor a run uses when the user gives none: `fit` over motion frames `frames`; a
-/// stance fit with too few stance points falls back to the level floor at the lowest joint.
-pub fn fit_floor(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>, metres_per_unit: f64, fit: FloorFit) -> FloorPlane {
-    let lowest = || FloorPlane::level(up, lowest_joint_height(capture, up, frames.clone()), FloorFit::Lowest);
+/// Which joints the floor is fitted through: all, or all but a ground-level mover root
+/// (joint 0; see [`crate::mover_root`]), which stands on the floor under the figure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FloorJoints {
+    /// Every joint.
+    All,
+    /// Every joint but the root.
+    ButMoverRoot,
+}
+
+impl FloorJoints {
+    /// The joints for a rig whose mover root carries `carrier` (see [`crate::mover_root`]).
+    pub fn for_carrier(carrier: Option<usize>) -> FloorJoints {
+        if carrier.is_some() { FloorJoints::ButMoverRoot } else { FloorJoints::All }
+    }
+
+    /// The first joint index that counts.
+    pub(crate) fn first(self) -> usize {
+        match self {
+            FloorJoints::All => 0,
+            FloorJoints::ButMoverRoot => 1,
+        }
+    }
+}
+
+/// The floor a run uses when the user gives none: `fit` over motion frames `frames` through
+/// `joints`; a stance fit with too few stance points falls back to the level floor at the
+/// lowest joint.
+pub fn fit_floor(
+    capture: &PreparedCapture,
+    up: UpAxis,
+    frames: Range<usize>,
+    metres_per_unit: f64,
+    fit: FloorFit,
+    joints: FloorJoints,
+) -> FloorPlane {
+    let lowest = || FloorPlane::level(up, lowest_joint_height(capture, up, frames.clone(), joints), FloorFit::Lowest);
     match fit {
         FloorFit::Lowest => lowest(),
-        FloorFit::Stance => fit_stance(capture, up, frames.clone(), metres_per_unit).unwrap_or_else(lowest),
+        FloorFit::Stance => fit_stance(capture, up, frames.clone(), metres_per_unit, joints).unwrap_or_else(lowest),
     }
 }
 

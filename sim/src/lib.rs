@@ -33,6 +33,7 @@ pub mod floor;
 pub mod forces;
 mod loaded;
 mod metrics;
+pub mod mover_root;
 mod params;
 pub mod physics_metrics;
 mod prepared;

@@ -2,7 +2,7 @@
 //! of the weight the ground carried, joint torques, and the usual plausibility measures of
 //! physics-based motion work (PhysDiff's penetration, floating and foot skating).
 
-use crate::floor::FloorPlane;
+use crate::floor::{FloorJoints, FloorPlane};
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -67,8 +67,8 @@ struct MotionPlausibility {
 }
 
 impl MotionPlausibility {
-    fn push(&mut self, points: &[DVec3], floor: &FloorPlane, feet: &[usize], units_per_m: f64) {
-        let lowest = points.iter().map(|p| floor.height_of(*p)).fold(f64::INFINITY, f64::min);
+    fn push(&mut self, points: &[DVec3], floor: &FloorPlane, feet: &[usize], units_per_m: f64, joints: FloorJoints) {
+        let lowest = points[joints.first()..].iter().map(|p| floor.height_of(*p)).fold(f64::INFINITY, f64::min);
         if lowest < 0.0 {
             self.below.0 -= lowest;
             self.below.1 += 1;
@@ -100,6 +100,7 @@ impl MotionPlausibility {
 #[derive(Debug, Clone)]
 pub struct PlausibilityTracker {
     floor: FloorPlane,
+    joints: FloorJoints,
     feet: Vec<usize>,
     units_per_m: f64,
     sim: MotionPlausibility,
@@ -107,15 +108,15 @@ pub struct PlausibilityTracker {
 }
 
 impl PlausibilityTracker {
-    /// A tracker against `floor` (file units), for the foot joints `feet`; `metres_per_unit`
-    /// converts file units to metres.
-    pub fn new(floor: FloorPlane, feet: Vec<usize>, metres_per_unit: f64) -> Self {
-        PlausibilityTracker { floor, feet, units_per_m: 1.0 / metres_per_unit, sim: Default::default(), capture: Default::default() }
+    /// A tracker against `floor` (file units) of the figure's `joints` (a mover root stands
+    /// apart), for the foot joints `feet`; `metres_per_unit` converts file units to metres.
+    pub fn new(floor: FloorPlane, joints: FloorJoints, feet: Vec<usize>, metres_per_unit: f64) -> Self {
+        PlausibilityTracker { floor, joints, feet, units_per_m: 1.0 / metres_per_unit, sim: Default::default(), capture: Default::default() }
     }
 
-    /// The foot joints of a capture: those within [`SKATE_HEIGHT`] of `floor` in at least
-    /// [`FOOT_FRACTION`] of the `frames` (each a slice of joint positions).
-    pub fn foot_joints<'a>(frames: impl Iterator<Item = &'a [DVec3]>, floor: &FloorPlane, metres_per_unit: f64) -> Vec<usize> {
+    /// The foot joints of a capture among `joints`: those within [`SKATE_HEIGHT`] of `floor`
+    /// in at least [`FOOT_FRACTION`] of the `frames` (each a slice of joint positions).
+    pub fn foot_joints<'a>(frames: impl Iterator<Item = &'a [DVec3]>, floor: &FloorPlane, joints: FloorJoints, metres_per_unit: f64) -> Vec<usize> {
         let near = SKATE_HEIGHT / metres_per_unit;
         let mut counts: Vec<usize> = Vec::new();
         let mut total = 0usize;
@@ -126,13 +127,19 @@ impl PlausibilityTracker {
             }
             total += 1;
         }
-        counts.iter().enumerate().filter(|(_, c)| total > 0 && **c as f64 >= FOOT_FRACTION * total as f64).map(|(j, _)| j).collect()
+        counts
+            .iter()
+            .enumerate()
+            .skip(joints.first())
+            .filter(|(_, c)| total > 0 && **c as f64 >= FOOT_FRACTION * total as f64)
+            .map(|(j, _)| j)
+            .collect()
     }
 
     /// Adds one frame: the simulated and the captured joint positions (file units).
     pub fn push(&mut self, sim: &[DVec3], capture: &[DVec3]) {
-        self.sim.push(sim, &self.floor, &self.feet, self.units_per_m);
-        self.capture.push(capture, &self.floor, &self.feet, self.units_per_m);
+        self.sim.push(sim, &self.floor, &self.feet, self.units_per_m, self.joints);
+        self.capture.push(capture, &self.floor, &self.feet, self.units_per_m, self.joints);
     }
 
     /// A cut in the motion: the next frame's foot moves are not counted as skating.

@@ -2,7 +2,7 @@
 //! and shared by every run on it (the tuner runs hundreds).
 
 use glam::{DQuat, DVec3};
-use mocapsim_bvh::{Axis, Capture, Pose, UnitGuess, UpAxis, sample_poses, units_from, up_axis_from};
+use mocapsim_bvh::{Axis, Capture, Pose, Skeleton, UnitGuess, UpAxis, sample_poses, units_from, up_axis_from};
 
 /// A joint whose local translation strays more than this fraction of the figure's height from
 /// its first value is floating.
@@ -18,6 +18,17 @@ fn samples_height(samples: &[Pose]) -> f64 {
             (hi - lo).max_element()
         })
         .fold(0.0, f64::max)
+}
+
+/// The figure's height along each axis in `samples` with the root (entry 0) moved onto its
+/// first child, so that it adds nothing to the extent.
+fn heights_without_root(sk: &Skeleton, mut samples: Vec<Pose>) -> [f64; 3] {
+    if let Some(child) = (1..sk.len()).find(|&e| sk.joint(e).parent == Some(0)) {
+        for pose in &mut samples {
+            pose.positions[0] = pose.positions[child];
+        }
+    }
+    [Axis::X, Axis::Y, Axis::Z].map(|axis| units_from(&samples, UpAxis { axis, negative: false }).height_units)
 }
 
 /// World positions and orientations of every joint (End Sites left out) for every motion frame,
@@ -49,6 +60,10 @@ pub struct PreparedCapture {
     pub units_guess: UnitGuess,
     /// The unit guess along each axis (X, Y, Z), for an up axis the user gives.
     pub units_by_axis: [UnitGuess; 3],
+    /// The figure's height along each axis (file units, as [`UnitGuess::height_units`])
+    /// without its root joint: the height of a figure whose root is a ground-level mover
+    /// standing apart from it (see [`crate::mover_root`]).
+    pub heights_without_root: [f64; 3],
     frames: usize,
     positions: Vec<DVec3>,
     rotations: Vec<DQuat>,
@@ -89,6 +104,7 @@ impl PreparedCapture {
             .collect();
         let units_by_axis = [Axis::X, Axis::Y, Axis::Z].map(|axis| units_from(&samples, UpAxis { axis, negative: false }));
         let units_guess = units_by_axis[up_guess.axis.index()].clone();
+        let heights_without_root = heights_without_root(sk, samples);
         PreparedCapture {
             source: String::new(),
             names: entries.iter().map(|&e| sk.joint(e).name.clone()).collect(),
@@ -101,6 +117,7 @@ impl PreparedCapture {
             up_guess,
             units_guess,
             units_by_axis,
+            heights_without_root,
             frames: range.len(),
             positions,
             rotations,

@@ -4,6 +4,7 @@
 use crate::config::{BodyModel, ControllerKind, FloorFit, SimConfig};
 use crate::cuts::find_cuts;
 use crate::metrics::Metrics;
+use crate::mover_root::in_figure;
 use crate::prepared::PreparedCapture;
 use crate::setup::{ConfigError, LengthUnit, RunSetup, Substeps};
 use crate::simulation::{BodyPose, FramePhysics, JointFrame, Simulation};
@@ -65,6 +66,12 @@ pub struct RunInfo {
     pub ground_colliders: usize,
     /// Joints without a body of their own (zero-length bones).
     pub merged_joints: Vec<String>,
+    /// The figure's root joint, which gets the residual: the capture's root, or the joint a
+    /// ground-level mover root carries.
+    pub root_joint: String,
+    /// A ground-level mover root (see [`crate::mover_root`]): no body, outside the floor fit
+    /// and the plausibility measures, measured at its carrier's point (`null` for most rigs).
+    pub mover_root: Option<String>,
     /// First and last file frame numbers simulated.
     pub frame_range: [usize; 2],
     /// Seconds per frame.
@@ -280,7 +287,12 @@ fn run_info(capture: &PreparedCapture, setup: &RunSetup, sim: &Simulation) -> Ru
         links: plan.links.len(),
         fixed_links: plan.links.iter().filter(|l| l.fixed).count(),
         ground_colliders: if setup.ground.is_some() { plan.bodies.iter().filter(|b| b.ground_contact).count() } else { 0 },
-        merged_joints: (0..capture.joint_count()).filter(|&j| plan.body_of_joint[j].is_none()).map(|j| capture.names[j].clone()).collect(),
+        merged_joints: (0..capture.joint_count())
+            .filter(|&j| plan.body_of_joint[j].is_none() && in_figure(j, setup.mover_carrier))
+            .map(|j| capture.names[j].clone())
+            .collect(),
+        root_joint: capture.names[plan.root_joint].clone(),
+        mover_root: setup.mover_carrier.map(|_| capture.names[0].clone()),
         frame_range: [capture.first_frame + setup.frames.start, capture.first_frame + setup.frames.end - 1],
         frame_time: capture.frame_time,
         substeps: setup.substeps,

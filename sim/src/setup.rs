@@ -4,7 +4,8 @@
 
 use crate::central_difference::CentralDifference;
 use crate::config::{BodyModel, ControlParams, ControllerKind, FloorFit, SimConfig};
-use crate::floor::{FloorPlane, fit_floor};
+use crate::floor::{FloorJoints, FloorPlane, fit_floor};
+use crate::mover_root::mover_carrier;
 use crate::prepared::PreparedCapture;
 use crate::space::SimSpace;
 use crate::validate::{SettingError, check_kf};
@@ -127,6 +128,9 @@ pub struct RunSetup {
     pub figure_height: f64,
     /// The `torque` controller's settings (`None` for the other laws).
     pub torque: Option<TorqueSetup>,
+    /// The joint a ground-level mover root carries, when the root is one (see
+    /// [`crate::mover_root`]): the root then has no body, and this joint is the figure's root.
+    pub mover_carrier: Option<usize>,
 }
 
 /// Body radius as a fraction of the figure's height (3 cm on a 1.7 m figure).
@@ -200,12 +204,15 @@ impl RunSetup {
         let u = up.vector();
         let origin = root0 - root0.dot(u) * u;
         let space = SimSpace { scale, up, origin };
-        let figure_height = units.height_units.max(f64::MIN_POSITIVE) * scale;
+        let mover_carrier = mover_carrier(capture, up, frames.clone());
+        // A mover root stands under the figure, apart from it.
+        let height_units = if mover_carrier.is_some() { capture.heights_without_root[up.axis.index()] } else { units.height_units };
+        let figure_height = height_units.max(f64::MIN_POSITIVE) * scale;
         let body_radius = BODY_RADIUS_FRACTION * figure_height;
         let ground = if config.ground {
             let floor = match config.floor {
                 Some(f) => FloorPlane::level(up, f, FloorFit::Lowest),
-                None => fit_floor(capture, up, frames.clone(), metres_per_unit, config.floor_fit()),
+                None => fit_floor(capture, up, frames.clone(), metres_per_unit, config.floor_fit(), FloorJoints::for_carrier(mover_carrier)),
             };
             let height = (floor.offset - floor.normal.dot(origin)) * scale - body_radius;
             Some(GroundSetup {
@@ -241,6 +248,7 @@ impl RunSetup {
             body_radius,
             figure_height,
             torque,
+            mover_carrier,
         })
     }
 

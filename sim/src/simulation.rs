@@ -5,6 +5,7 @@
 use crate::body_plan::{BodyPlan, BodyShape};
 use crate::config::SimConfig;
 use crate::controller::{BodyState, BodyTarget, Controller};
+use crate::floor::FloorJoints;
 use crate::metrics::{ErrorTracker, Metrics};
 use crate::physics_metrics::{PlausibilityTracker, WrenchTracker};
 use crate::prepared::PreparedCapture;
@@ -141,6 +142,9 @@ pub struct Simulation {
     last_limited: Vec<bool>,
     /// File frames where the bodies were put back on the target ([`Simulation::restart_at`]).
     cuts: Vec<usize>,
+    /// A ground-level mover root's offset from the joint carrying it in the latest capture
+    /// frame (file units; zero without one): where it is measured from its carrier's point.
+    mover_offset: DVec3,
 }
 
 impl Simulation {
@@ -176,8 +180,9 @@ impl Simulation {
         let torque = setup.torque.as_ref().map(|_| TorqueLaw::new(&plan, &setup, total_mass));
         let wrench = WrenchTracker::new(total_mass * setup.gravity, setup.figure_height, rig.joint_count(), torque.is_some());
         let plausibility = setup.ground.map(|g| {
-            let feet = PlausibilityTracker::foot_joints(setup.frames.clone().map(|k| rig.positions(k)), &g.floor, setup.metres_per_unit);
-            PlausibilityTracker::new(g.floor, feet, setup.metres_per_unit)
+            let joints = FloorJoints::for_carrier(setup.mover_carrier);
+            let feet = PlausibilityTracker::foot_joints(setup.frames.clone().map(|k| rig.positions(k)), &g.floor, joints, setup.metres_per_unit);
+            PlausibilityTracker::new(g.floor, joints, feet, setup.metres_per_unit)
         });
         Ok(Simulation {
             torque,
@@ -189,6 +194,7 @@ impl Simulation {
             last_link_torques: Vec::new(),
             last_limited: Vec::new(),
             cuts: Vec::new(),
+            mover_offset: mover_offset(&setup, start.positions),
             world,
             controller,
             names: rig.names.clone(),
@@ -410,13 +416,12 @@ impl Simulation {
             let s = self.world.state(i);
             s.velocity.is_finite() && s.velocity.length() < speed_limit && s.angular_velocity.is_finite()
         });
-        let mut simulated = Vec::with_capacity(self.plan.reference.len());
-        for (j, r) in self.plan.reference.iter().enumerate() {
-            let p = space.to_file(self.world.pose(r.body) * r.local);
+        self.mover_offset = mover_offset(&self.setup, positions);
+        let simulated = self.reference_points();
+        for (j, &p) in simulated.iter().enumerate() {
             let e2 = p.distance_squared(positions[j]);
             ok &= e2.is_finite() && e2 < limit;
             self.sq_errors[j] = e2;
-            simulated.push(p);
         }
         for k in 0..self.world.link_count() {
             let gap = f64::from(self.world.link_gap(k)) / space.scale;
@@ -463,7 +468,11 @@ impl Simulation {
 
     /// Each joint's simulated position (its reference point), file units and axes.
     pub fn reference_points(&self) -> Vec<DVec3> {
-        self.plan.reference.iter().map(|r| self.setup.space.to_file(self.world.pose(r.body) * r.local)).collect()
+        let mut points: Vec<DVec3> = self.plan.reference.iter().map(|r| self.setup.space.to_file(self.world.pose(r.body) * r.local)).collect();
+        if self.setup.mover_carrier.is_some() {
+            points[0] += self.mover_offset;
+        }
+        points
     }
 
     /// Every body's pose, file units and axes.
@@ -572,6 +581,12 @@ impl Simulation {
     pub fn total_mass(&self) -> f64 {
         self.total_mass
     }
+}
+
+/// A ground-level mover root's offset from the joint carrying it in the capture frame
+/// `positions` (zero when the root is a body part).
+fn mover_offset(setup: &RunSetup, positions: &[DVec3]) -> DVec3 {
+    setup.mover_carrier.map_or(DVec3::ZERO, |c| positions[0] - positions[c])
 }
 
 #[cfg(test)]

@@ -4,7 +4,8 @@ use super::CliError;
 use super::capture_args::CaptureArgs;
 use super::numbers::exact;
 use mocapsim::bvh::{Capture, JointKind, PositionChannels, TPoseCheck, UnitGuess, UpAxis};
-use mocapsim::sim::floor::fit_floor;
+use mocapsim::sim::floor::{FloorJoints, fit_floor};
+use mocapsim::sim::mover_root::{in_figure, mover_carrier};
 use mocapsim::sim::{BodyPlan, BodyShape, FloorFit, FloorPlane, PreparedCapture, RunSetup, SimConfig};
 use serde::Serialize;
 
@@ -96,6 +97,9 @@ struct LinkInfo {
 struct BodiesInfo {
     bodies: Vec<BodyInfo>,
     links: Vec<LinkInfo>,
+    /// The joint a ground-level mover root carries (the figure's root then), when the
+    /// capture's root is one: it has no body (`null` otherwise).
+    mover_root_carries: Option<String>,
 }
 
 /// The default run's body plan, or `None` when the capture cannot be simulated (one frame).
@@ -117,7 +121,13 @@ fn bodies(prepared: &PreparedCapture) -> Option<BodiesInfo> {
             },
             bones: spec.bone_ends().map(|(j, _)| name(j)).collect(),
             mass: spec.mass(),
-            joints: plan.reference.iter().enumerate().filter(|(_, r)| r.body == b).map(|(j, _)| name(j)).collect(),
+            joints: plan
+                .reference
+                .iter()
+                .enumerate()
+                .filter(|&(j, r)| r.body == b && in_figure(j, setup.mover_carrier))
+                .map(|(j, _)| name(j))
+                .collect(),
         })
         .collect();
     let links = plan
@@ -130,7 +140,7 @@ fn bodies(prepared: &PreparedCapture) -> Option<BodiesInfo> {
             kind: if l.fixed { "fixed" } else { "spherical" },
         })
         .collect();
-    Some(BodiesInfo { bodies, links })
+    Some(BodiesInfo { bodies, links, mover_root_carries: setup.mover_carrier.map(name) })
 }
 
 /// The whole `info --json` document.
@@ -160,8 +170,9 @@ struct InfoReport {
 fn floors(prepared: &PreparedCapture, up: UpAxis, metres_per_unit: f64) -> FloorsInfo {
     let frames = 0..prepared.frame_count();
     let start = prepared.positions(0).first().copied().unwrap_or_default();
+    let joints = FloorJoints::for_carrier(mover_carrier(prepared, up, frames.clone()));
     let fit = |f: FloorFit| {
-        let plane = fit_floor(prepared, up, frames.clone(), metres_per_unit, f);
+        let plane = fit_floor(prepared, up, frames.clone(), metres_per_unit, f, joints);
         FloorInfo { tilt_deg: plane.tilt_degrees(up), height_at_start: plane.height_under(start, up), plane }
     };
     FloorsInfo { lowest: fit(FloorFit::Lowest), stance: fit(FloorFit::Stance) }
@@ -258,6 +269,12 @@ fn print_text(r: &InfoReport) {
     if let Some(p) = &r.plan {
         let fixed = p.links.iter().filter(|l| l.kind == "fixed").count();
         println!("bodies:      {} rigid bodies, {} links ({fixed} fixed), as a default simulate builds them", p.bodies.len(), p.links.len());
+        if let Some(carrier) = &p.mover_root_carries {
+            let root = r.joints.first().map_or("the root", |j| j.name.as_str());
+            println!(
+                "  {root} has no body: a ground-level mover under the figure; {carrier} is the figure's root (the floor is fitted without {root})"
+            );
+        }
         for b in &p.bodies {
             let branches: Vec<&str> = b.bones.iter().filter(|j| **j != b.joint).map(String::as_str).collect();
             if !branches.is_empty() {

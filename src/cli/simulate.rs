@@ -101,6 +101,9 @@ fn print_table(out: &RunOutput, file: &Path) {
         i.fixed_links,
         if i.merged_joints.is_empty() { "none".to_string() } else { i.merged_joints.join(", ") }
     );
+    if let Some(mover) = &i.mover_root {
+        println!("  {mover} is a ground-level mover root: no body, no part in the floor fit; {} is the figure's root", i.root_joint);
+    }
     let ground = match (i.floor, i.ground_plane, i.floor_fit) {
         (Some(f), Some(g), Some(fit)) => {
             let how = match fit {

@@ -76,7 +76,8 @@ pub fn run_forces(prepared: &PreparedCapture, out: &RunOutput, space: &RenderSpa
     }
     let first = ghost.first().map_or(&[][..], Vec::as_slice);
     let figure_height = first.iter().map(|p| p.y).fold(f32::NEG_INFINITY, f32::max) - first.iter().map(|p| p.y).fold(f32::INFINITY, f32::min);
-    let root = prepared.parent.iter().position(Option::is_none).unwrap_or(0);
+    // The figure's root (a ground-level mover root stands apart from it).
+    let root = prepared.find(&out.info.root_joint).unwrap_or(0);
     let floor = out.info.floor.map(|f| space.height(f));
     // `physics` starts at the second frame, as the simulated positions' second row does.
     let stepped = out.physics.iter().zip(out.positions.iter().skip(1)).map(|(physics, joints)| {

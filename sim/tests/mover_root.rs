@@ -1,0 +1,154 @@
+//! Rigs whose root is a ground-level mover (iClone's `RL_BoneRoot`, Unreal's `root`): a
+//! handle on the floor carrying the pelvis by a bone of hip height. Taken as a body, it put a
+//! sphere on the floor and a 1 m "bone" with the trunk's mass under the figure, fitted the floor
+//! through the handle (under the feet), and gave the residual to the handle: iClone's jog needed
+//! 110 % of the weight as residual while the ground carried 1 %. These tests wrap CMU's 02_01
+//! in such a mover, so the figure is the same walk, and check that it is simulated as the walk.
+
+use mocapsim_bvh::{Bvh, Capture, CaptureOptions, Kinematics, PositionChannels};
+use mocapsim_sim::export::{STRETCH_TOLERANCE_M, simulated_bvh};
+use mocapsim_sim::{BodyModel, ConfigError, ControllerKind, PreparedCapture, Record, RunSetup, SimConfig, run};
+
+const FIXTURE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../fixtures/bvh/02_01.bvh");
+
+/// The mover's height under the hips, CMU units: above the walk's highest hips (17.8), so the
+/// mover is under the floor at every frame.
+const HIP_HEIGHT: f64 = 18.0;
+
+/// 02_01 with a mover root under its hips: the mover takes the hips' translation lowered by
+/// [`HIP_HEIGHT`], and the hips hang from it at that offset with their own rotation, so every
+/// joint of the walk is where it was.
+fn wrapped_text() -> String {
+    let text = std::fs::read_to_string(FIXTURE).unwrap();
+    let (hierarchy, motion) = text.split_once("MOTION").unwrap();
+    let hierarchy = hierarchy
+        .replacen(
+            "ROOT Hips\n{\n\tOFFSET 0.00000 0.00000 0.00000\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation ",
+            &format!(
+                "ROOT mover\n{{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n\tJOINT Hips\n\t{{\n\tOFFSET 0 {HIP_HEIGHT} 0\n\tCHANNELS 3 Zrotation Yrotation Xrotation"
+            ),
+            1,
+        )
+        .trim_end()
+        .to_string()
+        + "\n}\n";
+    assert!(hierarchy.contains("ROOT mover"), "the fixture's header changed");
+    let mut lines = motion.trim_start().lines();
+    let mut out = format!("{hierarchy}MOTION\n{}\n{}\n", lines.next().unwrap(), lines.next().unwrap());
+    for line in lines {
+        let v: Vec<f64> = line.split_whitespace().map(|x| x.parse().unwrap()).collect();
+        let row = [v[0], v[1] - HIP_HEIGHT, v[2], 0.0, 0.0, 0.0].iter().chain(&v[3..]).map(|x| x.to_string()).collect::<Vec<_>>();
+        out += &(row.join(" ") + "\n");
+    }
+    out
+}
+
+fn wrapped_capture() -> Capture {
+    let bvh = Bvh::parse(wrapped_text().as_bytes(), "02_01_mover.bvh").unwrap();
+    Capture::from_bvh(bvh, CaptureOptions::default())
+}
+
+fn wrapped() -> PreparedCapture {
+    PreparedCapture::new(&wrapped_capture())
+}
+
+fn plain() -> PreparedCapture {
+    PreparedCapture::new(&Capture::load(FIXTURE, CaptureOptions::default()).unwrap())
+}
+
+fn torque() -> SimConfig {
+    SimConfig { controller: ControllerKind::Torque, model: BodyModel::Constrained, ..SimConfig::default() }
+}
+
+#[test]
+fn the_wrapped_walk_is_the_walk() {
+    let (w, p) = (wrapped(), plain());
+    assert_eq!(w.joint_count(), p.joint_count() + 1);
+    let worst = (0..p.frame_count())
+        .flat_map(|k| (0..p.joint_count()).map(move |j| (k, j)))
+        .map(|(k, j)| w.positions(k)[j + 1].distance(p.positions(k)[j]))
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-6, "joints moved by {worst} units");
+}
+
+#[test]
+fn a_mover_root_is_found_and_a_pelvis_root_is_not() {
+    let setup = RunSetup::new(&torque(), &wrapped()).unwrap();
+    assert_eq!(setup.mover_carrier, Some(1), "the hips carry the mover");
+    assert_eq!(RunSetup::new(&torque(), &plain()).unwrap().mover_carrier, None);
+}
+
+/// A root under a single joint that carries no joints of its own (pybvh's two-joint fixture,
+/// hips and head) is the figure's bottom, not a handle under it.
+#[test]
+fn a_root_under_a_lone_joint_is_not_a_mover() {
+    let text = "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n JOINT Head\n {\n  OFFSET 0 12 0\n  CHANNELS 3 Zrotation Yrotation Xrotation\n  End Site\n  {\n   OFFSET 0 3 0\n  }\n }\n}\nMOTION\nFrames: 3\nFrame Time: 0.04\n0 90 0 1 2 3 4 5 6\n1 91 1 2 3 4 5 6 7\n2 92 2 3 4 5 6 7 8\n";
+    let capture = PreparedCapture::new(&Capture::from_bvh(Bvh::parse(text.as_bytes(), "toy.bvh").unwrap(), CaptureOptions::default()));
+    assert_eq!(RunSetup::new(&torque(), &capture).unwrap().mover_carrier, None);
+}
+
+#[test]
+fn a_mover_root_has_no_body_and_the_floor_is_under_the_feet() {
+    let (w, p) = (wrapped(), plain());
+    let (ws, ps) = (RunSetup::new(&torque(), &w).unwrap(), RunSetup::new(&torque(), &p).unwrap());
+    let plan = mocapsim_sim::BodyPlan::new(&w, &ws).unwrap();
+    assert_eq!(plan.body_of_joint[0], None);
+    assert_eq!(plan.root_joint, 1);
+    assert_eq!(plan.root_body(), plan.body_of_joint[1]);
+    assert_eq!(plan.bodies.len(), mocapsim_sim::BodyPlan::new(&p, &ps).unwrap().bodies.len(), "the same bodies as the plain walk");
+    // The floor is fitted through the feet, as for the plain walk, not through the mover.
+    let (wf, pf) = (ws.ground.unwrap().floor, ps.ground.unwrap().floor);
+    assert!((wf.offset - pf.offset).abs() < 1e-6 && wf.normal.distance(pf.normal) < 1e-9, "{wf:?} vs {pf:?}");
+}
+
+#[test]
+fn the_wrapped_walk_is_carried_by_the_ground_as_the_walk_is() {
+    let config = torque();
+    let capture = wrapped_capture();
+    let prepared = PreparedCapture::new(&capture);
+    let w = run(&prepared, &config, Record { poses: true, ..Record::default() }).unwrap();
+    let p = run(&plain(), &config, Record::default()).unwrap().metrics;
+    let m = &w.metrics;
+    assert_eq!(m.fell_at_frame, None);
+    // The plain walk: 2.7 % residual, the ground carrying 100 %. With the mover as a body the
+    // residual held a 1 m bone with the trunk's mass up off the floor.
+    let (wr, pr) = (m.external_wrench.force_mean_pct_weight, p.external_wrench.force_mean_pct_weight);
+    assert!((wr - pr).abs() < 1.0, "residual {wr} % against the plain walk's {pr} %");
+    assert!((m.contact.mean_pct_weight - p.contact.mean_pct_weight).abs() < 2.0, "ground {} %", m.contact.mean_pct_weight);
+    // Each figure joint tracks as in the plain walk; the mover is measured at the hips' point
+    // plus the capture's offset, so its error is the hips'.
+    for (k, joint) in p.joints.iter().enumerate() {
+        let other = &m.joints[k + 1];
+        assert!((other.mpjpe_mm - joint.mpjpe_mm).abs() < 1.0, "{}: {} mm against {} mm", joint.name, other.mpjpe_mm, joint.mpjpe_mm);
+    }
+    assert!((m.joints[0].mean_sq_err - m.joints[1].mean_sq_err).abs() < 1e-9 * m.joints[1].mean_sq_err.max(1.0));
+    let (ws, ps) = (m.plausibility.as_ref().unwrap(), p.plausibility.as_ref().unwrap());
+    assert!((ws.capture.float_mm - ps.capture.float_mm).abs() < 1e-6, "the mover is not the figure's lowest point");
+    // The export writes the mover where the run has it, over the hips it carries.
+    let exported = Bvh::parse(simulated_bvh(&capture, &prepared, &w).unwrap().to_bvh_string().as_bytes(), "exported").unwrap();
+    let kin = Kinematics::new(&exported, PositionChannels::Auto);
+    let entries: Vec<usize> = exported.skeleton.joint_indices().collect();
+    let mut worst: f64 = 0.0;
+    for (k, &frame) in w.frames.iter().enumerate() {
+        let pose = kin.pose(frame);
+        for (j, &e) in entries.iter().enumerate() {
+            worst = worst.max(pose.positions[e].distance(w.positions[k][j]));
+        }
+    }
+    let mm = worst * w.info.metres_per_unit * 1000.0;
+    assert!(mm <= STRETCH_TOLERANCE_M * 1000.0 + 1e-6, "the export is {mm} mm from the run");
+}
+
+#[test]
+fn naming_the_mover_where_a_body_is_needed_names_its_carrier() {
+    let config = SimConfig { uncontrolled: vec!["mover".into()], ..torque() };
+    let setup = RunSetup::new(&config, &wrapped()).unwrap();
+    let err = mocapsim_sim::BodyPlan::new(&wrapped(), &setup).unwrap_err();
+    match err {
+        ConfigError::Invalid { key, message } => {
+            assert_eq!(key, "uncontrolled");
+            assert!(message.contains("`mover`") && message.contains("name `Hips` instead"), "{message}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
