@@ -194,7 +194,8 @@ impl Simulation {
             last_link_torques: Vec::new(),
             last_limited: Vec::new(),
             cuts: Vec::new(),
-            mover_offset: mover_offset(&setup, start.positions),
+            // The capture's own frame (`start` may be smoothed targets).
+            mover_offset: mover_offset(&setup, rig.positions(frame.saturating_sub(rig.first_frame).min(rig.frame_count().saturating_sub(1)))),
             world,
             controller,
             names: rig.names.clone(),
@@ -438,7 +439,7 @@ impl Simulation {
         if let Some(p) = &mut self.plausibility {
             p.push(&simulated, positions);
         }
-        let root_off = self.sq_errors.first().map_or(0.0, |e| e.sqrt() * self.setup.metres_per_unit);
+        let root_off = self.sq_errors.get(self.plan.root_joint).map_or(0.0, |e| e.sqrt() * self.setup.metres_per_unit);
         if self.fell.is_none() && root_off > FALL_DISTANCE {
             self.fell = Some(self.frame);
         }

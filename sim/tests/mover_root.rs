@@ -139,6 +139,57 @@ fn the_wrapped_walk_is_carried_by_the_ground_as_the_walk_is() {
     assert!(mm <= STRETCH_TOLERANCE_M * 1000.0 + 1e-6, "the export is {mm} mm from the run");
 }
 
+/// 02_01 under a mover that stays where the walk starts, below the floor (bvhio's
+/// `joint_Root` at the origin): the hips carry the walk's translation in position channels,
+/// so the mover's offset from them changes every frame.
+fn stationary_text() -> String {
+    let text = std::fs::read_to_string(FIXTURE).unwrap();
+    let (hierarchy, motion) = text.split_once("MOTION").unwrap();
+    let hierarchy = hierarchy
+        .replacen(
+            "ROOT Hips\n{\n",
+            "ROOT mover\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n\tJOINT Hips\n\t{\n",
+            1,
+        )
+        .trim_end()
+        .to_string()
+        + "\n}\n";
+    let mut lines = motion.trim_start().lines();
+    let mut out = format!("{hierarchy}MOTION\n{}\n{}\n", lines.next().unwrap(), lines.next().unwrap());
+    let (x0, y0, z0) = (10.0, -1.0, -30.0);
+    for line in lines {
+        let v: Vec<f64> = line.split_whitespace().map(|x| x.parse().unwrap()).collect();
+        let row = [x0, y0, z0, 0.0, 0.0, 0.0, v[0] - x0, v[1] - y0, v[2] - z0].iter().chain(&v[3..]).map(|x| x.to_string()).collect::<Vec<_>>();
+        out += &(row.join(" ") + "\n");
+    }
+    out
+}
+
+#[test]
+fn a_mover_that_stays_behind_is_measured_where_the_capture_has_it() {
+    let capture = PreparedCapture::new(&Capture::from_bvh(Bvh::parse(stationary_text().as_bytes(), "still.bvh").unwrap(), CaptureOptions::default()));
+    let setup = RunSetup::new(&torque(), &capture).unwrap();
+    assert_eq!(setup.mover_carrier, Some(1));
+    let out = run(&capture, &torque(), Record { poses: true, ..Record::default() }).unwrap();
+    let m = &out.metrics;
+    assert_eq!(out.info.root_joint, "Hips");
+    assert_eq!(out.info.mover_root.as_deref(), Some("mover"));
+    // The walk leaves the mover 2 m behind; its point follows the capture's offset frame by
+    // frame, so its error stays the hips' (a frozen offset would grow by the walk's length).
+    assert!(
+        (m.joints[0].mean_sq_err - m.joints[1].mean_sq_err).abs() < 1e-6 * m.joints[1].mean_sq_err.max(1.0),
+        "{} vs {}",
+        m.joints[0].mean_sq_err,
+        m.joints[1].mean_sq_err
+    );
+    assert!(m.external_wrench.force_mean_pct_weight < 10.0, "residual {} %", m.external_wrench.force_mean_pct_weight);
+    for (k, &frame) in out.frames.iter().enumerate() {
+        let i = frame - capture.first_frame;
+        let want = out.positions[k][1] + (capture.positions(i)[0] - capture.positions(i)[1]);
+        assert!(out.positions[k][0].distance(want) < 1e-6, "frame {frame}: the mover at {} not {want}", out.positions[k][0]);
+    }
+}
+
 #[test]
 fn naming_the_mover_where_a_body_is_needed_names_its_carrier() {
     let config = SimConfig { uncontrolled: vec!["mover".into()], ..torque() };

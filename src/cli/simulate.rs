@@ -248,9 +248,11 @@ fn error_plot(out: &RunOutput, prepared: &PreparedCapture, joints: &[String], fi
         picks.push(j);
     }
     if joints.is_empty() {
-        picks.push(0);
+        // The figure's root (a ground-level mover root stands apart from it).
+        let root = prepared.find(&out.info.root_joint).unwrap_or(0);
+        picks.push(root);
         if let Some(w) = out.metrics.worst.as_ref().and_then(|w| prepared.find(&w.joint))
-            && w != 0
+            && w != root
         {
             picks.push(w);
         }
