@@ -10,8 +10,8 @@
 //! it takes no part in the floor fit or the plausibility measures.
 //!
 //! A root is a mover when it carries exactly one joint, which has joints of its own, and sits
-//! at the bottom of the figure in every frame (within [`MOVER_TOLERANCE`] of its lowest other
-//! joint): a real pelvis root always has legs below it and several bones leaving it. (A root
+//! at the bottom of the figure in all but a few frames ([`MOVER_FRAME_SHARE`]; within
+//! [`MOVER_TOLERANCE`] of its lowest other joint): a real pelvis root always has legs below it and several bones leaving it. (A root
 //! with rotation channels only, bvhio's `joint_Root` at the origin under a walking figure whose
 //! hips carry the translation, is one too.)
 
@@ -20,11 +20,16 @@ use mocapsim_bvh::UpAxis;
 use std::ops::Range;
 
 /// A mover root may sit this fraction of the figure's height above its lowest other joint
-/// (a toe on the floor level with it, a foot's glitch).
+/// (a toe on the floor level with it).
 pub const MOVER_TOLERANCE: f64 = 0.01;
 
+/// The share of frames in which a mover root must be at the bottom of the figure: a foot's
+/// glitch below it in a frame or two does not make it a body part.
+pub const MOVER_FRAME_SHARE: f64 = 0.98;
+
 /// The joint a ground-level mover root carries (its only child), or `None` when joint 0 is
-/// a body part. Judged over motion frames `frames` along `up`.
+/// a body part. Judged over motion frames `frames` along `up` (a run judges every motion frame
+/// of the capture, so that `--frames` does not change the bodies).
 pub fn mover_carrier(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>) -> Option<usize> {
     let mut children = (1..capture.joint_count()).filter(|&j| capture.parent[j] == Some(0));
     let carrier = children.next()?;
@@ -39,7 +44,9 @@ pub fn mover_carrier(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>
         let lowest_other = p[1..].iter().map(|q| q.dot(u)).fold(f64::INFINITY, f64::min);
         p[0].dot(u) <= lowest_other + tolerance
     };
-    frames.into_iter().all(at_bottom).then_some(carrier)
+    let total = frames.len();
+    let at_bottom_frames = frames.filter(|&k| at_bottom(k)).count();
+    (at_bottom_frames as f64 >= MOVER_FRAME_SHARE * total as f64).then_some(carrier)
 }
 
 /// Whether joint `j` is part of the figure: every joint but a mover root.

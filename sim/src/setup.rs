@@ -204,7 +204,8 @@ impl RunSetup {
         let u = up.vector();
         let origin = root0 - root0.dot(u) * u;
         let space = SimSpace { scale, up, origin };
-        let mover_carrier = mover_carrier(capture, up, frames.clone());
+        // A property of the rig: judged over every motion frame, whatever `frames` runs.
+        let mover_carrier = mover_carrier(capture, up, 0..capture.frame_count());
         // A mover root stands under the figure, apart from it.
         let height_units = if mover_carrier.is_some() { capture.heights_without_root[up.axis.index()] } else { units.height_units };
         let figure_height = height_units.max(f64::MIN_POSITIVE) * scale;

@@ -76,6 +76,35 @@ fn a_mover_root_is_found_and_a_pelvis_root_is_not() {
     let setup = RunSetup::new(&torque(), &wrapped()).unwrap();
     assert_eq!(setup.mover_carrier, Some(1), "the hips carry the mover");
     assert_eq!(RunSetup::new(&torque(), &plain()).unwrap().mover_carrier, None);
+    // A property of the rig: a run over a few frames builds the same bodies.
+    let part = SimConfig { frames: Some([100, 120]), ..torque() };
+    assert_eq!(RunSetup::new(&part, &wrapped()).unwrap().mover_carrier, Some(1));
+}
+
+/// A frame or two where the mover is not the lowest joint (a glitch) leave it a mover; a mover
+/// above the figure in many frames is a body part.
+#[test]
+fn a_few_frames_above_the_feet_do_not_make_a_mover_a_body_part() {
+    let lifted = |every: usize| {
+        let text = wrapped_text();
+        let (head, motion) = text.split_once("Frame Time: .0083333\n").unwrap();
+        let rows: Vec<String> = motion
+            .lines()
+            .enumerate()
+            .map(|(k, line)| {
+                let mut v: Vec<String> = line.split_whitespace().map(str::to_string).collect();
+                if k % every == every - 1 {
+                    // The mover turned upside down: the figure hangs below it.
+                    v[5] = "180".to_string();
+                }
+                v.join(" ")
+            })
+            .collect();
+        let text = format!("{head}Frame Time: .0083333\n{}\n", rows.join("\n"));
+        PreparedCapture::new(&Capture::from_bvh(Bvh::parse(text.as_bytes(), "lifted.bvh").unwrap(), CaptureOptions::default()))
+    };
+    assert_eq!(RunSetup::new(&torque(), &lifted(200)).unwrap().mover_carrier, Some(1), "one frame in 200");
+    assert_eq!(RunSetup::new(&torque(), &lifted(10)).unwrap().mover_carrier, None, "one frame in 10");
 }
 
 /// A root under a single joint that carries no joints of its own (pybvh's two-joint fixture,

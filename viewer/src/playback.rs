@@ -36,6 +36,9 @@ pub struct Playback {
     /// set on a joint without a body (`None`: such a joint adds none); empty when the simulator
     /// gave none.
     pub joint_masses: Vec<Option<f64>>,
+    /// The figure's root joint, which "follow root" follows: the capture's root, or the joint
+    /// a ground-level mover root carries (the mover stays on the floor, apart from the figure).
+    pub root_joint: usize,
 }
 
 /// One simulated rigid body's collision shape placed where the body is at one frame, in render
@@ -134,6 +137,9 @@ impl Playback {
         if !self.joint_masses.is_empty() && self.joint_masses.len() != joints {
             return Err(format!("joint_masses has {} entries for {joints} joints", self.joint_masses.len()));
         }
+        if self.root_joint >= joints.max(1) {
+            return Err(format!("root_joint {} is outside 0..{joints}", self.root_joint));
+        }
         if let Some(&j) = self.body_joint.iter().find(|&&j| j >= joints) {
             return Err(format!("body_joint refers to joint {j}, outside 0..{joints}"));
         }
@@ -182,6 +188,7 @@ mod tests {
             floor_height: Some(0.0),
             forces: None,
             joint_masses: vec![None, Some(2.5)],
+            root_joint: 0,
         }
     }
 
@@ -216,6 +223,9 @@ mod tests {
         let mut p = tiny();
         p.joint_masses.push(None);
         assert!(p.validate().unwrap_err().contains("joint_masses"));
+        let mut p = tiny();
+        p.root_joint = 2;
+        assert!(p.validate().unwrap_err().contains("root_joint"));
 
         let mut p = tiny();
         p.forces = Some(RunForces { frames: vec![None; 2], ..Default::default() });

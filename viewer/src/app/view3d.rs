@@ -130,7 +130,7 @@ impl View3d {
     /// the force arrows when they are shown.
     pub fn scene(&mut self, playback: &Playback, index: usize, highlight: Option<usize>) -> SceneFrame {
         if self.follow_root
-            && let Some(&root) = playback.ghost.get(index).and_then(|g| g.first())
+            && let Some(&root) = playback.ghost.get(index).and_then(|g| g.get(playback.root_joint))
         {
             self.camera.follow(root);
         }
@@ -223,6 +223,16 @@ mod tests {
         assert!(view.shows_forces(&pd));
         view.forces = Some(false);
         assert!(!view.shows_forces(&torque));
+    }
+
+    #[test]
+    fn follow_root_follows_the_figures_root_not_a_mover_on_the_floor() {
+        use glam::Vec3;
+        let ghost = vec![vec![Vec3::ZERO, Vec3::new(2.0, 1.0, 0.0)]];
+        let p = Playback { joint_names: vec!["mover".into(), "hips".into()], ghost, root_joint: 1, frame_time: 0.1, ..Default::default() };
+        let mut view = View3d { follow_root: true, ..View3d::default() };
+        view.scene(&p, 0, None);
+        assert_eq!(view.camera.target, Vec3::new(2.0, 1.0, 0.0));
     }
 
     #[test]

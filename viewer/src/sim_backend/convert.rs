@@ -55,6 +55,7 @@ pub fn playback_from_run(prepared: &PreparedCapture, out: &RunOutput, space: &Re
         floor_height: out.info.ground_plane.map(|g| space.height(g)),
         forces,
         joint_masses,
+        root_joint: prepared.find(&out.info.root_joint).unwrap_or(0),
     };
     playback.validate()?;
     Ok(playback)

@@ -122,6 +122,7 @@ impl ChainBackend {
             floor_height: Some(0.0),
             forces: None,
             joint_masses: Vec::new(),
+            root_joint: 0,
         }
     }
 }
