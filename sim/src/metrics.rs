@@ -118,6 +118,8 @@ pub struct ErrorTracker {
     worst: Option<(f64, usize, usize)>,
     max_gap: f64,
     mm_per_unit: f64,
+    /// Whether each joint counts in the means over joints and the worst.
+    counted: Vec<bool>,
 }
 
 impl ErrorTracker {
@@ -131,22 +133,41 @@ impl ErrorTracker {
             worst: None,
             max_gap: 0.0,
             mm_per_unit,
+            counted: vec![true; joints],
         }
+    }
+
+    /// Leaves `joint` out of the means over joints, the per-frame mean and the worst (a
+    /// ground-level mover root, which is not part of the figure); its own statistics are kept.
+    pub fn leaving_out(mut self, joint: usize) -> Self {
+        if let Some(c) = self.counted.get_mut(joint) {
+            *c = false;
+        }
+        self
+    }
+
+    /// The per-joint values of the joints that count.
+    fn counted<'a, T: Copy + 'a>(&'a self, values: impl Iterator<Item = T> + 'a) -> impl Iterator<Item = T> + 'a {
+        values.zip(&self.counted).filter(|(_, c)| **c).map(|(v, _)| v)
     }
 
     /// Adds one frame of squared errors (BVH units², one per joint) at file frame `frame`.
     pub fn push_frame(&mut self, frame: usize, sq_errors: &[f64]) {
-        let mut sum = 0.0;
+        let (mut sum, mut count) = (0.0, 0usize);
         for (j, &e2) in sq_errors.iter().enumerate() {
             self.joints[j].push(e2);
             self.abs_sum[j] += e2.sqrt();
             self.max_sq[j] = self.max_sq[j].max(e2);
+            if !self.counted[j] {
+                continue;
+            }
             sum += e2;
+            count += 1;
             if self.worst.is_none_or(|(w, _, _)| e2 > w) {
                 self.worst = Some((e2, j, frame));
             }
         }
-        self.per_frame.push(sum / sq_errors.len().max(1) as f64);
+        self.per_frame.push(sum / count.max(1) as f64);
     }
 
     /// Records a link gap (BVH units).
@@ -161,7 +182,7 @@ impl ErrorTracker {
 
     /// Mean squared error over joints of the frames so far (ē²ρ).
     pub fn mean_sq_err(&self) -> f64 {
-        mean(self.joints.iter().map(Welford::mean))
+        mean(self.counted(self.joints.iter().map(Welford::mean)))
     }
 
     /// The finished metrics. `dt` is the frame time, `names` the joint names.
@@ -184,8 +205,8 @@ impl ErrorTracker {
         let third = self.per_frame.len() / 3;
         Metrics {
             mean_sq_err: self.mean_sq_err(),
-            var: mean(self.joints.iter().map(Welford::variance)),
-            mpjpe_mm: mean(joints.iter().map(|j| j.mpjpe_mm)),
+            var: mean(self.counted(self.joints.iter().map(Welford::variance))),
+            mpjpe_mm: mean(self.counted(joints.iter().map(|j| j.mpjpe_mm))),
             max_joint_gap_mm: has_links.then_some(self.max_gap * self.mm_per_unit),
             diverged: diverged_at.is_some(),
             diverged_at_frame: diverged_at,
@@ -255,5 +276,20 @@ mod tests {
         assert!((m.joints[1].mpjpe_mm - 20.0).abs() < 1e-12);
         assert_eq!(m.max_joint_gap_mm, None);
         assert!((m.growth.slope_per_s - 1.0 / 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_joint_left_out_keeps_its_own_figures_and_leaves_the_means() {
+        let mut t = ErrorTracker::new(2, 10.0).leaving_out(0);
+        t.push_frame(1, &[9.0, 1.0]);
+        t.push_frame(2, &[9.0, 4.0]);
+        let m = t.finish(&["mover".into(), "hips".into()], 0.5, false, None, 0.0);
+        assert_eq!(m.mean_sq_err, 2.5);
+        assert_eq!(m.var, 4.5, "the hips' sample variance");
+        assert!((m.mpjpe_mm - 15.0).abs() < 1e-12);
+        assert_eq!(m.joints[0].mean_sq_err, 9.0, "its own statistics stay");
+        let worst = m.worst.unwrap();
+        assert_eq!((worst.joint.as_str(), worst.frame), ("hips", 2));
+        assert!((m.growth.slope_per_s - 3.0 / 0.5).abs() < 1e-12);
     }
 }

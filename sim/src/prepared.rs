@@ -3,6 +3,7 @@
 
 use glam::{DQuat, DVec3};
 use mocapsim_bvh::{Axis, Capture, Pose, Skeleton, UnitGuess, UpAxis, sample_poses, units_from, up_axis_from};
+use rayon::prelude::*;
 
 /// A joint whose local translation strays more than this fraction of the figure's height from
 /// its first value is floating.
@@ -19,6 +20,10 @@ fn samples_height(samples: &[Pose]) -> f64 {
         })
         .fold(0.0, f64::max)
 }
+
+/// Frames of forward kinematics one rayon task takes at least (a short capture stays on one
+/// thread).
+const FK_FRAMES_PER_TASK: usize = 256;
 
 /// The figure's height along each axis in `samples` with the root (entry 0) moved onto its
 /// first child, so that it adds nothing to the extent.
@@ -80,14 +85,20 @@ impl PreparedCapture {
         }
         let kin = capture.kinematics();
         let range = capture.frames();
-        let mut positions = Vec::with_capacity(range.len() * entries.len());
-        let mut rotations = Vec::with_capacity(range.len() * entries.len());
-        let mut pose = Pose::default();
-        for f in range.clone() {
-            kin.pose_into(f, &mut pose);
-            positions.extend(entries.iter().map(|&e| pose.positions[e]));
-            rotations.extend(entries.iter().map(|&e| pose.rotations[e]));
-        }
+        let n = entries.len();
+        let mut positions = vec![DVec3::ZERO; range.len() * n];
+        let mut rotations = vec![DQuat::IDENTITY; range.len() * n];
+        // Each frame on its own (rayon's threads for a long capture; the same numbers on any).
+        positions.par_chunks_mut(n.max(1)).zip(rotations.par_chunks_mut(n.max(1))).enumerate().with_min_len(FK_FRAMES_PER_TASK).for_each_init(
+            Pose::default,
+            |pose, (k, (p, r))| {
+                kin.pose_into(range.start + k, pose);
+                for (j, &e) in entries.iter().enumerate() {
+                    p[j] = pose.positions[e];
+                    r[j] = pose.rotations[e];
+                }
+            },
+        );
         let first_row = if range.is_empty() { None } else { Some(capture.bvh.motion.frame(range.start)) };
         let bone_offset: Vec<DVec3> = entries.iter().map(|&e| first_row.map_or(sk.joint(e).offset, |row| kin.local_transform(e, row).0)).collect();
         let samples = sample_poses(&kin);

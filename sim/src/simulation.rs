@@ -203,7 +203,10 @@ impl Simulation {
             frame,
             targets,
             step_rule: StepRule::new(&setup, dt),
-            tracker: ErrorTracker::new(rig.joint_count(), setup.metres_per_unit * 1000.0),
+            tracker: match setup.mover_carrier {
+                Some(_) => ErrorTracker::new(rig.joint_count(), setup.metres_per_unit * 1000.0).leaving_out(0),
+                None => ErrorTracker::new(rig.joint_count(), setup.metres_per_unit * 1000.0),
+            },
             sq_errors: vec![0.0; rig.joint_count()],
             diverged: (!starts_finite).then_some(frame),
             substeps_used: 0,
@@ -443,7 +446,9 @@ impl Simulation {
         if self.fell.is_none() && root_off > FALL_DISTANCE {
             self.fell = Some(self.frame);
         }
-        let mean = self.sq_errors.iter().sum::<f64>() / self.sq_errors.len().max(1) as f64;
+        // The figure's joints (a mover root stands apart).
+        let figure = &self.sq_errors[usize::from(self.setup.mover_carrier.is_some()).min(self.sq_errors.len())..];
+        let mean = figure.iter().sum::<f64>() / figure.len().max(1) as f64;
         Ok(StepReport { frame: self.frame, mean_sq_err: mean, fell: self.fell.is_some() })
     }
 

@@ -151,6 +151,11 @@ fn the_wrapped_walk_is_carried_by_the_ground_as_the_walk_is() {
         assert!((other.mpjpe_mm - joint.mpjpe_mm).abs() < 1.0, "{}: {} mm against {} mm", joint.name, other.mpjpe_mm, joint.mpjpe_mm);
     }
     assert!((m.joints[0].mean_sq_err - m.joints[1].mean_sq_err).abs() < 1e-9 * m.joints[1].mean_sq_err.max(1.0));
+    // The means are over the figure's joints, as the plain walk's (the mover is not counted
+    // again beside the hips).
+    assert!((m.mpjpe_mm - p.mpjpe_mm).abs() < 0.5, "{} mm against {} mm", m.mpjpe_mm, p.mpjpe_mm);
+    let figure_mean = m.joints[1..].iter().map(|j| j.mpjpe_mm).sum::<f64>() / p.joints.len() as f64;
+    assert!((m.mpjpe_mm - figure_mean).abs() < 1e-9, "the mover is left out of the mean");
     let (ws, ps) = (m.plausibility.as_ref().unwrap(), p.plausibility.as_ref().unwrap());
     assert!((ws.capture.float_mm - ps.capture.float_mm).abs() < 1e-6, "the mover is not the figure's lowest point");
     // The export writes the mover where the run has it, over the hips it carries.
