@@ -15,32 +15,39 @@ const FIXTURE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../fixtures/bvh/02_0
 /// mover is under the floor at every frame.
 const HIP_HEIGHT: f64 = 18.0;
 
-/// 02_01 with a mover root under its hips: the mover takes the hips' translation lowered by
-/// [`HIP_HEIGHT`], and the hips hang from it at that offset with their own rotation, so every
-/// joint of the walk is where it was.
-fn wrapped_text() -> String {
+/// 02_01 with a root `mover` put above its `Hips`: the fixture's header from `ROOT Hips` up to
+/// `hips_header` becomes `replacement` (which opens the mover and the hips), and each motion
+/// row the values `row` gives.
+fn wrap_fixture(hips_header: &str, replacement: &str, row: impl Fn(&[f64]) -> Vec<f64>) -> String {
     let text = std::fs::read_to_string(FIXTURE).unwrap();
     let (hierarchy, motion) = text.split_once("MOTION").unwrap();
-    let hierarchy = hierarchy
-        .replacen(
-            "ROOT Hips\n{\n\tOFFSET 0.00000 0.00000 0.00000\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation ",
-            &format!(
-                "ROOT mover\n{{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n\tJOINT Hips\n\t{{\n\tOFFSET 0 {HIP_HEIGHT} 0\n\tCHANNELS 3 Zrotation Yrotation Xrotation"
-            ),
-            1,
-        )
-        .trim_end()
-        .to_string()
-        + "\n}\n";
-    assert!(hierarchy.contains("ROOT mover"), "the fixture's header changed");
+    assert!(hierarchy.contains(hips_header), "the fixture's header changed");
+    let hierarchy = hierarchy.replacen(hips_header, replacement, 1).trim_end().to_string() + "\n}\n";
     let mut lines = motion.trim_start().lines();
     let mut out = format!("{hierarchy}MOTION\n{}\n{}\n", lines.next().unwrap(), lines.next().unwrap());
     for line in lines {
         let v: Vec<f64> = line.split_whitespace().map(|x| x.parse().unwrap()).collect();
-        let row = [v[0], v[1] - HIP_HEIGHT, v[2], 0.0, 0.0, 0.0].iter().chain(&v[3..]).map(|x| x.to_string()).collect::<Vec<_>>();
-        out += &(row.join(" ") + "\n");
+        out += &(row(&v).iter().map(|x| x.to_string()).collect::<Vec<_>>().join(" ") + "\n");
     }
     out
+}
+
+/// The mover's channels, then the hips' rotations and every other joint's values of `v`.
+fn with_mover(mover: [f64; 6], hips: &[f64], v: &[f64]) -> Vec<f64> {
+    mover.iter().chain(hips).chain(&v[6..]).copied().collect()
+}
+
+/// 02_01 with a mover root under its hips: the mover takes the hips' translation lowered by
+/// [`HIP_HEIGHT`], and the hips hang from it at that offset with their own rotation, so every
+/// joint of the walk is where it was.
+fn wrapped_text() -> String {
+    wrap_fixture(
+        "ROOT Hips\n{\n\tOFFSET 0.00000 0.00000 0.00000\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation ",
+        &format!(
+            "ROOT mover\n{{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n\tJOINT Hips\n\t{{\n\tOFFSET 0 {HIP_HEIGHT} 0\n\tCHANNELS 3 Zrotation Yrotation Xrotation"
+        ),
+        |v| with_mover([v[0], v[1] - HIP_HEIGHT, v[2], 0.0, 0.0, 0.0], &v[3..6], v),
+    )
 }
 
 fn wrapped_capture() -> Capture {
@@ -177,26 +184,12 @@ fn the_wrapped_walk_is_carried_by_the_ground_as_the_walk_is() {
 /// `joint_Root` at the origin): the hips carry the walk's translation in position channels,
 /// so the mover's offset from them changes every frame.
 fn stationary_text() -> String {
-    let text = std::fs::read_to_string(FIXTURE).unwrap();
-    let (hierarchy, motion) = text.split_once("MOTION").unwrap();
-    let hierarchy = hierarchy
-        .replacen(
-            "ROOT Hips\n{\n",
-            "ROOT mover\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n\tJOINT Hips\n\t{\n",
-            1,
-        )
-        .trim_end()
-        .to_string()
-        + "\n}\n";
-    let mut lines = motion.trim_start().lines();
-    let mut out = format!("{hierarchy}MOTION\n{}\n{}\n", lines.next().unwrap(), lines.next().unwrap());
     let (x0, y0, z0) = (10.0, -1.0, -30.0);
-    for line in lines {
-        let v: Vec<f64> = line.split_whitespace().map(|x| x.parse().unwrap()).collect();
-        let row = [x0, y0, z0, 0.0, 0.0, 0.0, v[0] - x0, v[1] - y0, v[2] - z0].iter().chain(&v[3..]).map(|x| x.to_string()).collect::<Vec<_>>();
-        out += &(row.join(" ") + "\n");
-    }
-    out
+    wrap_fixture(
+        "ROOT Hips\n{\n",
+        "ROOT mover\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n\tJOINT Hips\n\t{\n",
+        |v| with_mover([x0, y0, z0, 0.0, 0.0, 0.0], &[v[0] - x0, v[1] - y0, v[2] - z0, v[3], v[4], v[5]], v),
+    )
 }
 
 #[test]
