@@ -144,7 +144,10 @@ impl Targets {
                 _ => (Vec3::ZERO, Quat::IDENTITY),
             })
             .collect();
-        let scaled = scales_turning(setup).then(|| ScaledPose { motion: ScaledMotion::new(rig.parent.clone()), parent: rig.parent.clone() });
+        let scaled = scales_turning(setup).then(|| {
+            let parent = scaled_hierarchy(rig, setup);
+            ScaledPose { motion: ScaledMotion::new(parent.clone()), parent }
+        });
         let mut targets = Targets { window: TargetWindow::new(plan.bodies.len()), aim, scaled, dt: rig.frame_time };
         targets.start_at(setup, plan, start, before, frame);
         targets
@@ -284,6 +287,17 @@ fn com_blend(b: &BodySpec, values: &[DVec3]) -> DVec3 {
     let base = b.base.unwrap_or(b.joint);
     let along = values[base] * b.base_weight() + values[b.joint] * b.tip_weight();
     b.branches.iter().fold(along, |sum, br| sum + values[br.joint] * b.branch_weight(br))
+}
+
+/// The hierarchy the scaled pose turns over: the capture's, with a ground-level mover root's
+/// carrier made a root of its own (it is the figure's root: a scale on it turns and translates
+/// the figure, as a scale on a capture's root does).
+fn scaled_hierarchy(rig: &PreparedCapture, setup: &RunSetup) -> Vec<Option<usize>> {
+    let mut parent = rig.parent.clone();
+    if let Some(carrier) = setup.mover_carrier {
+        parent[carrier] = None;
+    }
+    parent
 }
 
 /// True when the `pd` (or `torque`) law runs with velocity scales, which it applies to the pose.

@@ -7,7 +7,7 @@
 
 use mocapsim_bvh::{Bvh, Capture, CaptureOptions, Kinematics, PositionChannels};
 use mocapsim_sim::export::{STRETCH_TOLERANCE_M, simulated_bvh};
-use mocapsim_sim::{BodyModel, ConfigError, ControllerKind, PreparedCapture, Record, RunSetup, SimConfig, run};
+use mocapsim_sim::{BodyModel, ConfigError, ControllerKind, KvScale, PreparedCapture, Record, RunSetup, SimConfig, run};
 
 const FIXTURE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../fixtures/bvh/02_01.bvh");
 
@@ -214,6 +214,30 @@ fn a_mover_that_stays_behind_is_measured_where_the_capture_has_it() {
         let i = frame - capture.first_frame;
         let want = out.positions[k][1] + (capture.positions(i)[0] - capture.positions(i)[1]);
         assert!(out.positions[k][0].distance(want) < 1e-6, "frame {frame}: the mover at {} not {want}", out.positions[k][0]);
+    }
+}
+
+/// Under `pd` a scale on the figure's root (the hips the mover carries) turns and translates
+/// the figure faster, as the same scale on the plain walk's root does (it once went to the
+/// mover, which left the hips' own turning unscaled).
+#[test]
+fn a_scale_on_the_carrier_is_a_scale_on_the_figures_root() {
+    let config = SimConfig { scale: vec![KvScale { joint: "Hips".into(), kv: 1.5, frames: Some([50, 150]) }], ..SimConfig::default() };
+    let w = run(&wrapped(), &config, Record::default()).unwrap().metrics;
+    let p = run(&plain(), &config, Record::default()).unwrap().metrics;
+    let unscaled = run(&plain(), &SimConfig::default(), Record::default()).unwrap().metrics;
+    // The scaled figure leaves the capture by centimetres; both rigs leave it alike (within
+    // 0.1 % measured; with the scale on the mover the left leg was 353.5 against 361.1 mm).
+    assert!(p.mpjpe_mm > 10.0 * unscaled.mpjpe_mm, "the scale moves the figure: {} mm against {} mm", p.mpjpe_mm, unscaled.mpjpe_mm);
+    for (k, joint) in p.joints.iter().enumerate() {
+        let other = &w.joints[k + 1];
+        assert!(
+            (other.mpjpe_mm - joint.mpjpe_mm).abs() < 0.005 * joint.mpjpe_mm + 0.05,
+            "{}: {} mm against {} mm",
+            joint.name,
+            other.mpjpe_mm,
+            joint.mpjpe_mm
+        );
     }
 }
 
