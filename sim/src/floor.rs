@@ -15,6 +15,7 @@
 //! beyond [`MAX_TILT_DEGREES`] falls back to a level floor through the stance points.
 
 use crate::config::FloorFit;
+use crate::mover_root::FigureJoints;
 use crate::prepared::PreparedCapture;
 use glam::{DMat3, DVec3};
 use mocapsim_bvh::UpAxis;
@@ -107,9 +108,9 @@ fn extent(points: &[DVec3], e: DVec3) -> f64 {
     hi - lo
 }
 
-/// The stance points of motion frames `frames`: per frame, the lowest figure joint (see
-/// [`FloorJoints`]) when it moves slower than [`STANCE_SPEED`] (file units).
-fn stance_points(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>, metres_per_unit: f64, joints: FloorJoints) -> Vec<DVec3> {
+/// The stance points of motion frames `frames`: per frame, the lowest of the figure's
+/// `joints` when it moves slower than [`STANCE_SPEED`] (file units).
+fn stance_points(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>, metres_per_unit: f64, joints: FigureJoints) -> Vec<DVec3> {
     let u = up.vector();
     let limit = STANCE_SPEED / metres_per_unit * capture.frame_time;
     let last = capture.frame_count().saturating_sub(1);
@@ -161,7 +162,7 @@ fn fit_line(points: &[DVec3], u: DVec3, e1: DVec3) -> Option<(f64, f64, f64)> {
 
 /// The floor through the feet's stance points over motion frames `frames`, or `None` when
 /// there are fewer than [`MIN_STANCE_POINTS`].
-pub fn fit_stance(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>, metres_per_unit: f64, joints: FloorJoints) -> Option<FloorPlane> {
+pub fn fit_stance(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>, metres_per_unit: f64, joints: FigureJoints) -> Option<FloorPlane> {
     let mut points = stance_points(capture, up, frames, metres_per_unit, joints);
     if points.len() < MIN_STANCE_POINTS {
         return None;
@@ -204,34 +205,9 @@ pub fn fit_stance(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>, m
 }
 
 /// The height along `up` of the lowest figure joint over motion frames `frames` (file units).
-pub fn lowest_joint_height(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>, joints: FloorJoints) -> f64 {
+pub fn lowest_joint_height(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>, joints: FigureJoints) -> f64 {
     let u = up.vector();
     frames.flat_map(|k| capture.positions(k)[joints.first()..].iter().map(move |p| p.dot(u))).fold(f64::INFINITY, f64::min)
-}
-
-/// Which joints the floor is fitted through: all, or all but a ground-level mover root
-/// (joint 0; see [`crate::mover_root`]), which stands on the floor under the figure.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FloorJoints {
-    /// Every joint.
-    All,
-    /// Every joint but the root.
-    ButMoverRoot,
-}
-
-impl FloorJoints {
-    /// The joints for a rig whose mover root carries `carrier` (see [`crate::mover_root`]).
-    pub fn for_carrier(carrier: Option<usize>) -> FloorJoints {
-        if carrier.is_some() { FloorJoints::ButMoverRoot } else { FloorJoints::All }
-    }
-
-    /// The first joint index that counts.
-    pub(crate) fn first(self) -> usize {
-        match self {
-            FloorJoints::All => 0,
-            FloorJoints::ButMoverRoot => 1,
-        }
-    }
 }
 
 /// The floor a run uses when the user gives none: `fit` over motion frames `frames` through
@@ -243,7 +219,7 @@ pub fn fit_floor(
     frames: Range<usize>,
     metres_per_unit: f64,
     fit: FloorFit,
-    joints: FloorJoints,
+    joints: FigureJoints,
 ) -> FloorPlane {
     let lowest = || FloorPlane::level(up, lowest_joint_height(capture, up, frames.clone(), joints), FloorFit::Lowest);
     match fit {

@@ -118,8 +118,8 @@ pub struct ErrorTracker {
     worst: Option<(f64, usize, usize)>,
     max_gap: f64,
     mm_per_unit: f64,
-    /// Whether each joint counts in the means over joints and the worst.
-    counted: Vec<bool>,
+    /// The first joint that counts in the means over joints and the worst.
+    first_counted: usize,
 }
 
 impl ErrorTracker {
@@ -133,22 +133,16 @@ impl ErrorTracker {
             worst: None,
             max_gap: 0.0,
             mm_per_unit,
-            counted: vec![true; joints],
+            first_counted: 0,
         }
     }
 
-    /// Leaves `joint` out of the means over joints, the per-frame mean and the worst (a
-    /// ground-level mover root, which is not part of the figure); its own statistics are kept.
-    pub fn leaving_out(mut self, joint: usize) -> Self {
-        if let Some(c) = self.counted.get_mut(joint) {
-            *c = false;
-        }
+    /// Counts only joints `first..` in the means over joints, the per-frame mean and the worst
+    /// (the figure's joints, [`crate::mover_root::FigureJoints`]: a ground-level mover root
+    /// stands apart); the joints before keep their own statistics.
+    pub fn counting_from(mut self, first: usize) -> Self {
+        self.first_counted = first;
         self
-    }
-
-    /// The per-joint values of the joints that count.
-    fn counted<'a, T: Copy + 'a>(&'a self, values: impl Iterator<Item = T> + 'a) -> impl Iterator<Item = T> + 'a {
-        values.zip(&self.counted).filter(|(_, c)| **c).map(|(v, _)| v)
     }
 
     /// Adds one frame of squared errors (BVH units², one per joint) at file frame `frame`.
@@ -158,7 +152,7 @@ impl ErrorTracker {
             self.joints[j].push(e2);
             self.abs_sum[j] += e2.sqrt();
             self.max_sq[j] = self.max_sq[j].max(e2);
-            if !self.counted[j] {
+            if j < self.first_counted {
                 continue;
             }
             sum += e2;
@@ -182,7 +176,7 @@ impl ErrorTracker {
 
     /// Mean squared error over joints of the frames so far (ē²ρ).
     pub fn mean_sq_err(&self) -> f64 {
-        mean(self.counted(self.joints.iter().map(Welford::mean)))
+        mean(self.joints.iter().skip(self.first_counted).map(Welford::mean))
     }
 
     /// The finished metrics. `dt` is the frame time, `names` the joint names.
@@ -205,8 +199,8 @@ impl ErrorTracker {
         let third = self.per_frame.len() / 3;
         Metrics {
             mean_sq_err: self.mean_sq_err(),
-            var: mean(self.counted(self.joints.iter().map(Welford::variance))),
-            mpjpe_mm: mean(self.counted(joints.iter().map(|j| j.mpjpe_mm))),
+            var: mean(self.joints.iter().skip(self.first_counted).map(Welford::variance)),
+            mpjpe_mm: mean(joints.iter().skip(self.first_counted).map(|j| j.mpjpe_mm)),
             max_joint_gap_mm: has_links.then_some(self.max_gap * self.mm_per_unit),
             diverged: diverged_at.is_some(),
             diverged_at_frame: diverged_at,
@@ -280,7 +274,7 @@ mod tests {
 
     #[test]
     fn a_joint_left_out_keeps_its_own_figures_and_leaves_the_means() {
-        let mut t = ErrorTracker::new(2, 10.0).leaving_out(0);
+        let mut t = ErrorTracker::new(2, 10.0).counting_from(1);
         t.push_frame(1, &[9.0, 1.0]);
         t.push_frame(2, &[9.0, 4.0]);
         let m = t.finish(&["mover".into(), "hips".into()], 0.5, false, None, 0.0);

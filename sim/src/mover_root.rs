@@ -49,7 +49,33 @@ pub fn mover_carrier(capture: &PreparedCapture, up: UpAxis, frames: Range<usize>
     (at_bottom_frames as f64 >= MOVER_FRAME_SHARE * total as f64).then_some(carrier)
 }
 
-/// Whether joint `j` is part of the figure: every joint but a mover root.
-pub fn in_figure(j: usize, carrier: Option<usize>) -> bool {
-    j != 0 || carrier.is_none()
+/// The joints that make the figure: all of them, or all but a ground-level mover root (joint
+/// 0), which stands apart. What the floor fit, the plausibility measures, the means over joints
+/// and the joint lists go by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FigureJoints {
+    /// Every joint.
+    All,
+    /// Every joint but the root, a mover.
+    ButMoverRoot,
+}
+
+impl FigureJoints {
+    /// The figure's joints for a rig whose mover root carries `carrier` (see [`mover_carrier`]).
+    pub fn for_carrier(carrier: Option<usize>) -> FigureJoints {
+        if carrier.is_some() { FigureJoints::ButMoverRoot } else { FigureJoints::All }
+    }
+
+    /// The first joint index of the figure (the figure's joints are `first()..`).
+    pub fn first(self) -> usize {
+        match self {
+            FigureJoints::All => 0,
+            FigureJoints::ButMoverRoot => 1,
+        }
+    }
+
+    /// Whether joint `j` is one of the figure's.
+    pub fn contains(self, j: usize) -> bool {
+        j >= self.first()
+    }
 }

@@ -2,7 +2,8 @@
 //! of the weight the ground carried, joint torques, and the usual plausibility measures of
 //! physics-based motion work (PhysDiff's penetration, floating and foot skating).
 
-use crate::floor::{FloorJoints, FloorPlane};
+use crate::floor::FloorPlane;
+use crate::mover_root::FigureJoints;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
@@ -67,7 +68,7 @@ struct MotionPlausibility {
 }
 
 impl MotionPlausibility {
-    fn push(&mut self, points: &[DVec3], floor: &FloorPlane, feet: &[usize], units_per_m: f64, joints: FloorJoints) {
+    fn push(&mut self, points: &[DVec3], floor: &FloorPlane, feet: &[usize], units_per_m: f64, joints: FigureJoints) {
         let lowest = points[joints.first()..].iter().map(|p| floor.height_of(*p)).fold(f64::INFINITY, f64::min);
         if lowest < 0.0 {
             self.below.0 -= lowest;
@@ -100,7 +101,7 @@ impl MotionPlausibility {
 #[derive(Debug, Clone)]
 pub struct PlausibilityTracker {
     floor: FloorPlane,
-    joints: FloorJoints,
+    joints: FigureJoints,
     feet: Vec<usize>,
     units_per_m: f64,
     sim: MotionPlausibility,
@@ -110,13 +111,13 @@ pub struct PlausibilityTracker {
 impl PlausibilityTracker {
     /// A tracker against `floor` (file units) of the figure's `joints` (a mover root stands
     /// apart), for the foot joints `feet`; `metres_per_unit` converts file units to metres.
-    pub fn new(floor: FloorPlane, joints: FloorJoints, feet: Vec<usize>, metres_per_unit: f64) -> Self {
+    pub fn new(floor: FloorPlane, joints: FigureJoints, feet: Vec<usize>, metres_per_unit: f64) -> Self {
         PlausibilityTracker { floor, joints, feet, units_per_m: 1.0 / metres_per_unit, sim: Default::default(), capture: Default::default() }
     }
 
     /// The foot joints of a capture among `joints`: those within [`SKATE_HEIGHT`] of `floor`
     /// in at least [`FOOT_FRACTION`] of the `frames` (each a slice of joint positions).
-    pub fn foot_joints<'a>(frames: impl Iterator<Item = &'a [DVec3]>, floor: &FloorPlane, joints: FloorJoints, metres_per_unit: f64) -> Vec<usize> {
+    pub fn foot_joints<'a>(frames: impl Iterator<Item = &'a [DVec3]>, floor: &FloorPlane, joints: FigureJoints, metres_per_unit: f64) -> Vec<usize> {
         let near = SKATE_HEIGHT / metres_per_unit;
         let mut counts: Vec<usize> = Vec::new();
         let mut total = 0usize;

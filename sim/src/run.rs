@@ -4,7 +4,6 @@
 use crate::config::{BodyModel, ControllerKind, FloorFit, SimConfig};
 use crate::cuts::find_cuts;
 use crate::metrics::Metrics;
-use crate::mover_root::in_figure;
 use crate::prepared::PreparedCapture;
 use crate::setup::{ConfigError, LengthUnit, RunSetup, Substeps};
 use crate::simulation::{BodyPose, FramePhysics, JointFrame, Simulation};
@@ -288,7 +287,7 @@ fn run_info(capture: &PreparedCapture, setup: &RunSetup, sim: &Simulation) -> Ru
         fixed_links: plan.links.iter().filter(|l| l.fixed).count(),
         ground_colliders: if setup.ground.is_some() { plan.bodies.iter().filter(|b| b.ground_contact).count() } else { 0 },
         merged_joints: (0..capture.joint_count())
-            .filter(|&j| plan.body_of_joint[j].is_none() && in_figure(j, setup.mover_carrier))
+            .filter(|&j| plan.body_of_joint[j].is_none() && setup.figure_joints().contains(j))
             .map(|j| capture.names[j].clone())
             .collect(),
         root_joint: capture.names[plan.root_joint].clone(),

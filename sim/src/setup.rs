@@ -4,8 +4,8 @@
 
 use crate::central_difference::CentralDifference;
 use crate::config::{BodyModel, ControlParams, ControllerKind, FloorFit, SimConfig};
-use crate::floor::{FloorJoints, FloorPlane, fit_floor};
-use crate::mover_root::mover_carrier;
+use crate::floor::{FloorPlane, fit_floor};
+use crate::mover_root::{FigureJoints, mover_carrier};
 use crate::prepared::PreparedCapture;
 use crate::space::SimSpace;
 use crate::validate::{SettingError, check_kf};
@@ -213,7 +213,7 @@ impl RunSetup {
         let ground = if config.ground {
             let floor = match config.floor {
                 Some(f) => FloorPlane::level(up, f, FloorFit::Lowest),
-                None => fit_floor(capture, up, frames.clone(), metres_per_unit, config.floor_fit(), FloorJoints::for_carrier(mover_carrier)),
+                None => fit_floor(capture, up, frames.clone(), metres_per_unit, config.floor_fit(), FigureJoints::for_carrier(mover_carrier)),
             };
             let height = (floor.offset - floor.normal.dot(origin)) * scale - body_radius;
             Some(GroundSetup {
@@ -251,6 +251,11 @@ impl RunSetup {
             torque,
             mover_carrier,
         })
+    }
+
+    /// The joints that make the figure (all but a ground-level mover root).
+    pub fn figure_joints(&self) -> FigureJoints {
+        FigureJoints::for_carrier(self.mover_carrier)
     }
 
     /// The product of every `Kv` that applies to `joint` at file frame `frame`.

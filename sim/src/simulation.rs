@@ -5,7 +5,6 @@
 use crate::body_plan::{BodyPlan, BodyShape};
 use crate::config::SimConfig;
 use crate::controller::{BodyState, BodyTarget, Controller};
-use crate::floor::FloorJoints;
 use crate::metrics::{ErrorTracker, Metrics};
 use crate::physics_metrics::{PlausibilityTracker, WrenchTracker};
 use crate::prepared::PreparedCapture;
@@ -180,7 +179,7 @@ impl Simulation {
         let torque = setup.torque.as_ref().map(|_| TorqueLaw::new(&plan, &setup, total_mass));
         let wrench = WrenchTracker::new(total_mass * setup.gravity, setup.figure_height, rig.joint_count(), torque.is_some());
         let plausibility = setup.ground.map(|g| {
-            let joints = FloorJoints::for_carrier(setup.mover_carrier);
+            let joints = setup.figure_joints();
             let feet = PlausibilityTracker::foot_joints(setup.frames.clone().map(|k| rig.positions(k)), &g.floor, joints, setup.metres_per_unit);
             PlausibilityTracker::new(g.floor, joints, feet, setup.metres_per_unit)
         });
@@ -203,10 +202,7 @@ impl Simulation {
             frame,
             targets,
             step_rule: StepRule::new(&setup, dt),
-            tracker: match setup.mover_carrier {
-                Some(_) => ErrorTracker::new(rig.joint_count(), setup.metres_per_unit * 1000.0).leaving_out(0),
-                None => ErrorTracker::new(rig.joint_count(), setup.metres_per_unit * 1000.0),
-            },
+            tracker: ErrorTracker::new(rig.joint_count(), setup.metres_per_unit * 1000.0).counting_from(setup.figure_joints().first()),
             sq_errors: vec![0.0; rig.joint_count()],
             diverged: (!starts_finite).then_some(frame),
             substeps_used: 0,
@@ -446,8 +442,7 @@ impl Simulation {
         if self.fell.is_none() && root_off > FALL_DISTANCE {
             self.fell = Some(self.frame);
         }
-        // The figure's joints (a mover root stands apart).
-        let figure = &self.sq_errors[usize::from(self.setup.mover_carrier.is_some()).min(self.sq_errors.len())..];
+        let figure = &self.sq_errors[self.setup.figure_joints().first().min(self.sq_errors.len())..];
         let mean = figure.iter().sum::<f64>() / figure.len().max(1) as f64;
         Ok(StepReport { frame: self.frame, mean_sq_err: mean, fell: self.fell.is_some() })
     }

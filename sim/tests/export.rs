@@ -6,7 +6,7 @@
 //! rig with delta root channels, a MotionBuilder rig with an absolute root over a non-zero OFFSET).
 
 mod common;
-use common::shared;
+use common::{farthest_from_the_run, shared};
 
 use glam::DVec3;
 use mocapsim_bvh::{Bvh, Capture, CaptureOptions, Kinematics, PositionChannels, TPosePolicy};
@@ -124,20 +124,6 @@ fn a_root_without_position_channels_that_the_run_moves_gets_them() {
 /// Joints below the root that carry position channels.
 fn moving_joints(bvh: &Bvh) -> usize {
     bvh.skeleton.joints().iter().filter(|j| j.parent.is_some() && j.channels.iter().any(|c| c.is_position())).count()
-}
-
-/// How far the joints of `bvh` (read under `auto`) are from the run's positions at worst.
-fn farthest_from_the_run(bvh: &Bvh, out: &mocapsim_sim::RunOutput) -> f64 {
-    let kin = Kinematics::new(bvh, PositionChannels::Auto);
-    let joints: Vec<usize> = bvh.skeleton.joint_indices().collect();
-    let mut worst: f64 = 0.0;
-    for (k, &frame) in out.frames.iter().enumerate() {
-        let pose = kin.pose(frame);
-        for (j, &e) in joints.iter().enumerate() {
-            worst = worst.max(pose.positions[e].distance(out.positions[k][j]));
-        }
-    }
-    worst
 }
 
 /// World positions of every entry (End Sites included) at every frame of `bvh`, read with

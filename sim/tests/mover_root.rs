@@ -5,7 +5,9 @@
 //! 110 % of the weight as residual while the ground carried 1 %. These tests wrap CMU's 02_01
 //! in such a mover, so the figure is the same walk, and check that it is simulated as the walk.
 
-use mocapsim_bvh::{Bvh, Capture, CaptureOptions, Kinematics, PositionChannels};
+mod common;
+use common::farthest_from_the_run;
+use mocapsim_bvh::{Bvh, Capture, CaptureOptions};
 use mocapsim_sim::export::{STRETCH_TOLERANCE_M, simulated_bvh};
 use mocapsim_sim::{BodyModel, ConfigError, ControllerKind, KvScale, PreparedCapture, Record, RunSetup, SimConfig, run};
 
@@ -167,16 +169,7 @@ fn the_wrapped_walk_is_carried_by_the_ground_as_the_walk_is() {
     assert!((ws.capture.float_mm - ps.capture.float_mm).abs() < 1e-6, "the mover is not the figure's lowest point");
     // The export writes the mover where the run has it, over the hips it carries.
     let exported = Bvh::parse(simulated_bvh(&capture, &prepared, &w).unwrap().to_bvh_string().as_bytes(), "exported").unwrap();
-    let kin = Kinematics::new(&exported, PositionChannels::Auto);
-    let entries: Vec<usize> = exported.skeleton.joint_indices().collect();
-    let mut worst: f64 = 0.0;
-    for (k, &frame) in w.frames.iter().enumerate() {
-        let pose = kin.pose(frame);
-        for (j, &e) in entries.iter().enumerate() {
-            worst = worst.max(pose.positions[e].distance(w.positions[k][j]));
-        }
-    }
-    let mm = worst * w.info.metres_per_unit * 1000.0;
+    let mm = farthest_from_the_run(&exported, &w) * w.info.metres_per_unit * 1000.0;
     assert!(mm <= STRETCH_TOLERANCE_M * 1000.0 + 1e-6, "the export is {mm} mm from the run");
 }
 

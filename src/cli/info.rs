@@ -4,8 +4,8 @@ use super::CliError;
 use super::capture_args::CaptureArgs;
 use super::numbers::exact;
 use mocapsim::bvh::{Capture, JointKind, PositionChannels, TPoseCheck, UnitGuess, UpAxis};
-use mocapsim::sim::floor::{FloorJoints, fit_floor};
-use mocapsim::sim::mover_root::{in_figure, mover_carrier};
+use mocapsim::sim::floor::fit_floor;
+use mocapsim::sim::mover_root::{FigureJoints, mover_carrier};
 use mocapsim::sim::{BodyPlan, BodyShape, FloorFit, FloorPlane, PreparedCapture, RunSetup, SimConfig};
 use serde::Serialize;
 
@@ -125,7 +125,7 @@ fn bodies(prepared: &PreparedCapture) -> Option<BodiesInfo> {
                 .reference
                 .iter()
                 .enumerate()
-                .filter(|&(j, r)| r.body == b && in_figure(j, setup.mover_carrier))
+                .filter(|&(j, r)| r.body == b && setup.figure_joints().contains(j))
                 .map(|(j, _)| name(j))
                 .collect(),
         })
@@ -170,7 +170,7 @@ struct InfoReport {
 fn floors(prepared: &PreparedCapture, up: UpAxis, metres_per_unit: f64) -> FloorsInfo {
     let frames = 0..prepared.frame_count();
     let start = prepared.positions(0).first().copied().unwrap_or_default();
-    let joints = FloorJoints::for_carrier(mover_carrier(prepared, up, frames.clone()));
+    let joints = FigureJoints::for_carrier(mover_carrier(prepared, up, frames.clone()));
     let fit = |f: FloorFit| {
         let plane = fit_floor(prepared, up, frames.clone(), metres_per_unit, f, joints);
         FloorInfo { tilt_deg: plane.tilt_degrees(up), height_at_start: plane.height_under(start, up), plane }
