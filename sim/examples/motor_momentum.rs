@@ -5,18 +5,27 @@
 //! step. Prints the largest drift relative to the sum of the bodies' own momenta, with and
 //! without motors, for capsules (anisotropic inertia, as our bones) and balls (isotropic).
 //!
-//! What it shows (Rapier 0.36.1, 2026-12-17): balls conserve angular momentum to about 1e-5
-//! (1e-6 at a 1 ms step), capsules leak it: about 3× their own momenta over one second, with
-//! motors or without, and the rate does not fall with a smaller step (`DT=0.001`) or more
-//! solver iterations (`ITERS=16`). Free capsules (unlinked) drift only 2e-3 (gyroscopic
-//! integration). So the leak is in the joint solve with anisotropic inertia, not in our
-//! torques: the torque mode's momentum test is bounded by it (sim/tests/torque_controller.rs).
+//! What it shows (Rapier 0.36.1, re-measured 2026-12-22; `TORQUE`, `CONTACTS`, `DT` below):
+//! - **Linked, without applied torques, the joint conserves angular momentum.** Capsules linked
+//!   without motors drift 9e-5 of their momenta over one second, with motors 8e-3; the motors'
+//!   drift falls with the step (2e-3 at `DT=0.002`, 4e-4 at `DT=0.0005`), so it is the
+//!   integrator's, not a leak. Balls: 1e-5 and 8e-4. With gyroscopic forces off, capsules
+//!   drift 0.23 (Rapier then keeps ω, not I·ω).
+//! - **An earlier reading of this example was wrong.** It left the two capsules' own contact
+//!   on (Rapier's joints collide their bodies by default; our links do not, see
+//!   `contacts_enabled(false)` in `sim/src/world.rs`): their overlapping caps pushed on each
+//!   other, and that showed as "capsules leak 3× their momenta per second". `CONTACTS=1` shows
+//!   it again (3.1).
+//! - **Pure torque pairs drift.** `TORQUE=0.1` puts an equal and opposite pure torque on the
+//!   two bodies every step: the pair adds no angular momentum, yet capsules drift 0.08 linked
+//!   and 0.29 free over a second (balls 2e-4 and 1e-5). Rapier adds `I⁻¹·τ·h` to ω with the
+//!   world inertia of the step's start in every substep, and builds each joint's lever arms
+//!   once per step, while the bodies turn. On the `torque` law's figure the drift falls only
+//!   when each frame is split into several Rapier steps (docs/results.md, section 6; the test
+//!   in `sim/tests/torque_controller.rs`).
 //!
-//! The motors here are Rapier's default acceleration-based ones; the `torque` law's are now
-//! force-based (`link_motor_inertia` in `sim/src/world.rs`), and its momentum test still shows
-//! the same order of leak (0.24 of the bodies' momenta over 60 frames of 02_01).
-//!
-//! `cargo run -p mocapsim-sim --example motor_momentum` (optional `DT=seconds`, `ITERS=n`)
+//! `cargo run -p mocapsim-sim --example motor_momentum` (optional `DT=seconds`, `ITERS=n`,
+//! `TORQUE=N·m` for the torque pair, `CONTACTS=1` to let the two bodies collide)
 use rapier3d::prelude::*;
 
 fn drift(capsules: bool, linked: bool, motors: bool, gyroscopic: bool) -> (f64, f64) {
@@ -36,7 +45,8 @@ fn drift(capsules: bool, linked: bool, motors: bool, gyroscopic: bool) -> (f64, 
     let shape = || if capsules { ColliderBuilder::capsule_y(0.2, 0.03) } else { ColliderBuilder::ball(0.1) };
     colliders.insert_with_parent(shape().density(1000.0), a, &mut bodies);
     colliders.insert_with_parent(shape().density(300.0), b, &mut bodies);
-    let mut joint: GenericJoint = SphericalJointBuilder::new().local_anchor1(half).local_anchor2(-half).into();
+    let mut joint: GenericJoint =
+        SphericalJointBuilder::new().local_anchor1(half).local_anchor2(-half).contacts_enabled(std::env::var_os("CONTACTS").is_some()).into();
     if motors {
         for axis in [JointAxis::AngX, JointAxis::AngY, JointAxis::AngZ] {
             joint.set_motor(axis, 0.0, 0.0, 2000.0, 90.0);
@@ -53,7 +63,15 @@ fn drift(capsules: bool, linked: bool, motors: bool, gyroscopic: bool) -> (f64, 
     let (mut worst_p, mut worst_l) = (0.0f64, 0.0f64);
     let mut start: Option<(glam::DVec3, glam::DVec3)> = None;
     // One second of motion, whatever the step.
+    let pair: f32 = env_or("TORQUE", 0.0);
     for _ in 0..(1.0 / params.dt).round() as usize {
+        if pair != 0.0 {
+            let t = Vec3::new(0.3, 1.0, 0.2) * pair;
+            bodies[a].reset_torques(false);
+            bodies[a].add_torque(t, false);
+            bodies[b].reset_torques(false);
+            bodies[b].add_torque(-t, false);
+        }
         pipeline.step(
             Vec3::ZERO,
             &params,

@@ -68,12 +68,12 @@ fn only_the_root_gets_an_external_force_and_torques_come_in_pairs() {
 }
 
 /// Linear momentum is conserved to about 1e-6 of the bodies' summed momenta; angular momentum
-/// is not (0.2 of them over 60 frames of 02_01, with Rapier's gyroscopic forces on or off).
-/// The leak is Rapier 0.36's joint solve between bodies of anisotropic inertia, not our torques:
-/// `cargo run -p mocapsim-sim --example motor_momentum` shows two linked balls conserving it to
-/// 1e-5 and two linked capsules leaking several times their momenta per second, with motors or
-/// without, at any step or iteration count. This bound pins today's leak so that a change
-/// adding more shows.
+/// is not (0.24 of them over 60 frames of 02_01). Rapier 0.36 builds each step's velocity
+/// updates (every joint's lever arms and every body's world inertia) once and reuses them in
+/// all of the step's substeps, while the bodies turn: the drift is the same at 1 to 16
+/// substeps and 2 to 32 solver sweeps, but falls as 0.24, 0.14, 0.032, 0.0086 when each frame
+/// is split into 1, 2, 4, 8 Rapier steps (measured 2026-12-22, docs/results.md section 6).
+/// This bound pins today's drift so that a change adding more shows.
 const ANGULAR_DRIFT: f64 = 0.3;
 
 #[test]
