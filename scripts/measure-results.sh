@@ -40,15 +40,19 @@ done > "$out/anchors_speed.txt" 2>&1
 
 # The paper's search size: 100 points × orders 3..19 = 900 simulations on 141_02, 1 and 2 threads,
 # against PyBullet's constrained run of the same file × 900.
+# Pruned (the default) and --exhaustive (every candidate simulated to the end).
 for t in 1 2; do
   "$bin" tune "$here/fixtures/bvh/141_02.bvh" --controller paper --unit-scale 1 --model constrained \
     --points 100 --max-order 19 --seed 1 --threads "$t" --out "$tmp/tuned$t.json" --force 2> "$tmp/tune$t.err" > /dev/null
+  "$bin" tune "$here/fixtures/bvh/141_02.bvh" --controller paper --unit-scale 1 --model constrained \
+    --points 100 --max-order 19 --seed 1 --threads "$t" --exhaustive --out "$tmp/tuned${t}x.json" --force 2> "$tmp/tune${t}x.err" > /dev/null
 done
 (cd "$here/../shared/anchors" && for r in 1 2 3; do python3 pybullet_track.py "$here/fixtures/bvh/141_02.bvh" --mode constrained --scale 1; done) > "$tmp/pb.jsonl" 2>/dev/null
 python3 - "$tmp" > "$out/tune_speed.txt" <<'PY'
 import json, statistics, sys
 tmp = sys.argv[1]
 t1, t2 = (json.load(open(f"{tmp}/tuned{t}.json")) for t in (1, 2))
+x1, x2 = (json.load(open(f"{tmp}/tuned{t}x.json")) for t in (1, 2))
 pb = [json.loads(l) for l in open(f"{tmp}/pb.jsonl")]
 pb_run = statistics.median(p["seconds_total"] for p in pb)
 print(f"900 simulations of 141_02 (paper law, constrained, BVH units): 1 thread {t1['wall_seconds']:.2f} s, 2 threads {t2['wall_seconds']:.2f} s")
@@ -56,6 +60,10 @@ print(f"identical answers: {t1['kf'] == t2['kf'] and t1['kvc'] == t2['kvc'] and 
 print(f"best: kf {t1['kf']:.4f} kvc {t1['kvc']:.4f} n {t1['order']} -> e2 {t1['mean_sq_err']:.4f}")
 print(f"PyBullet one constrained run {pb_run:.4f} s (its loop) x 900 = {pb_run * 900:.1f} s")
 print(f"ratio 2 threads / PyBullet x900 = {t2['wall_seconds'] / (pb_run * 900):.4f}; 1 thread = {t1['wall_seconds'] / (pb_run * 900):.4f}")
+print(f"pruned: {t1['pruned']} of {t1['evaluations']} candidates stopped early, {t1['failed']} failed")
+print(f"exhaustive (--exhaustive): 1 thread {x1['wall_seconds']:.2f} s, 2 threads {x2['wall_seconds']:.2f} s, {x1['failed']} failed")
+print(f"same answer exhaustive: {all(x[k] == t1[k] for x in (x1, x2) for k in ('kf', 'kvc', 'order', 'mean_sq_err'))}")
+print(f"ratio exhaustive 2 threads / PyBullet x900 = {x2['wall_seconds'] / (pb_run * 900):.4f}; 1 thread = {x1['wall_seconds'] / (pb_run * 900):.4f}")
 PY
 
 # Best parameters per shared CMU file (Nelder-Mead), paper's law in BVH units and the default.

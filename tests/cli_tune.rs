@@ -1,12 +1,18 @@
 //! `mocapsim tune` end to end: the tuned.json interface, identical answers on one thread and
-//! two, the points log, and `simulate --params` taking the result.
+//! two, the points log, `simulate --params` taking the result, and pruning (`--exhaustive`
+//! gives the same answer).
 
 mod common;
 use common::*;
 
 fn tune(dir: &std::path::Path, threads: &str, extra: &[&str]) -> serde_json::Value {
-    let out = dir.join(format!("tuned{threads}.json"));
-    let log = dir.join(format!("points{threads}.csv"));
+    tune_named(dir, threads, threads, "4", extra)
+}
+
+/// `tune` on 141_02 with `points` points, writing `tuned{name}.json` and `points{name}.csv`.
+fn tune_named(dir: &std::path::Path, name: &str, threads: &str, points: &str, extra: &[&str]) -> serde_json::Value {
+    let out = dir.join(format!("tuned{name}.json"));
+    let log = dir.join(format!("points{name}.csv"));
     let mut args = vec![
         "tune",
         "fixtures/bvh/141_02.bvh",
@@ -15,7 +21,7 @@ fn tune(dir: &std::path::Path, threads: &str, extra: &[&str]) -> serde_json::Val
         "--unit-scale",
         "1",
         "--points",
-        "4",
+        points,
         "--max-order",
         "7",
         "--seed",
@@ -61,6 +67,42 @@ fn tuned_json_is_the_same_on_one_thread_and_two_and_simulate_uses_it() {
     assert_eq!(v["run"]["controller"], "paper");
     assert_eq!(v["run"]["kf"], one["kf"]);
     assert_eq!(v["mean_sq_err"], one["mean_sq_err"]);
+}
+
+#[test]
+fn pruned_candidates_are_logged_with_their_bound_and_exhaustive_gives_the_same_answer() {
+    let dir = tempfile::tempdir().unwrap();
+    // 12 points × orders 3, 5, 7: the seed, a block of 32, then 3 more.
+    let pruned = tune_named(dir.path(), "pruned", "2", "12", &[]);
+    let full = tune_named(dir.path(), "full", "2", "12", &["--exhaustive"]);
+    for key in ["kf", "kvc", "order", "mean_sq_err", "evaluations"] {
+        assert_eq!(pruned[key], full[key], "{key}");
+    }
+    assert_eq!(full["pruned"], 0);
+    let count = pruned["pruned"].as_u64().unwrap();
+    assert!(count > 0, "{pruned}");
+    assert_eq!(pruned["methods"][0]["pruned"], count);
+    let rows = |name: &str| -> Vec<Vec<String>> {
+        let text = std::fs::read_to_string(dir.path().join(format!("points{name}.csv"))).unwrap();
+        assert!(text.starts_with("method,index,run,kf,kvc,order,mean_sq_err,var,status,failed_file,failed_frame,lower_bound\n"));
+        text.lines().skip(1).map(|l| l.split(',').map(str::to_string).collect()).collect()
+    };
+    let (p, f) = (rows("pruned"), rows("full"));
+    assert_eq!(p.iter().filter(|r| r[8] == "pruned").count() as u64, count);
+    for (a, b) in p.iter().zip(&f) {
+        if a[8] != "pruned" {
+            assert_eq!(a, b);
+            continue;
+        }
+        // Stopped at a frame, with no error but a lower bound below the whole run's.
+        assert!(a[6].is_empty() && !a[10].is_empty(), "{a:?}");
+        let bound: f64 = a[11].parse().unwrap();
+        let best: f64 = pruned["mean_sq_err"].as_f64().unwrap();
+        assert!(bound > best, "{a:?}");
+        if b[8] == "ok" {
+            assert!(bound <= b[6].parse::<f64>().unwrap() * (1.0 + 1e-9), "{a:?} against {b:?}");
+        }
+    }
 }
 
 #[test]

@@ -62,7 +62,7 @@ pub use params::{ParamsError, TunedCandidate, TunedMethod, TunedParams};
 pub use physics_metrics::{ContactMetrics, ExternalWrench, Plausibility, PlausibilityStats};
 pub use prepared::PreparedCapture;
 pub use report::MetricsDoc;
-pub use run::{FloorSource, Record, RunInfo, RunOutput, run, run_with_progress};
+pub use run::{BOUND_MARGIN, BoundExceeded, FloorSource, Record, RunInfo, RunOutput, run, run_bounded, run_with_progress};
 pub use scaled_motion::ScaledMotion;
 pub use scenario::{Scenario, ScenarioError};
 pub use setup::{ConfigError, LengthUnit, RunSetup, Substeps};

@@ -115,6 +115,8 @@ pub struct ErrorTracker {
     abs_sum: Vec<f64>,
     max_sq: Vec<f64>,
     per_frame: Vec<f64>,
+    /// The sum of `per_frame`, kept as frames come (see [`ErrorTracker::summed_frame_means`]).
+    per_frame_sum: f64,
     worst: Option<(f64, usize, usize)>,
     max_gap: f64,
     mm_per_unit: f64,
@@ -130,6 +132,7 @@ impl ErrorTracker {
             abs_sum: vec![0.0; joints],
             max_sq: vec![0.0; joints],
             per_frame: Vec::new(),
+            per_frame_sum: 0.0,
             worst: None,
             max_gap: 0.0,
             mm_per_unit,
@@ -161,7 +164,16 @@ impl ErrorTracker {
                 self.worst = Some((e2, j, frame));
             }
         }
-        self.per_frame.push(sum / count.max(1) as f64);
+        let frame_mean = sum / count.max(1) as f64;
+        self.per_frame.push(frame_mean);
+        self.per_frame_sum += frame_mean;
+    }
+
+    /// The sum over the frames so far of each frame's mean squared error over the counted
+    /// joints. Every term is at least 0, so once a run of `frames` frames has this much, its
+    /// ē²ρ will be at least `summed_frame_means() / frames`: a lower bound that only grows.
+    pub fn summed_frame_means(&self) -> f64 {
+        self.per_frame_sum
     }
 
     /// Records a link gap (BVH units).

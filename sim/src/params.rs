@@ -46,6 +46,10 @@ pub struct TunedParams {
     /// Candidates that diverged, fell or were invalid, over every method.
     #[serde(default)]
     pub failed: usize,
+    /// Candidates whose simulation stopped early because they could no longer beat an
+    /// earlier one (Monte Carlo's pruning), over every method.
+    #[serde(default)]
+    pub pruned: usize,
     /// The search was stopped early (Ctrl-C).
     #[serde(default)]
     pub stopped: bool,
@@ -88,6 +92,9 @@ pub struct TunedMethod {
     pub evaluations: usize,
     /// Of those, the ones that failed.
     pub failed: usize,
+    /// Of those, the ones stopped early because they could no longer beat an earlier one.
+    #[serde(default)]
+    pub pruned: usize,
     /// Its best candidate.
     pub best: Option<TunedCandidate>,
     /// The best of each of its runs.

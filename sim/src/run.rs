@@ -190,6 +190,58 @@ pub fn run(capture: &PreparedCapture, config: &SimConfig, record: Record) -> Res
 /// [`run`], calling `progress` with the fraction of frames simulated (`0.0..=1.0`) about a
 /// hundred times over the run, e.g. for a progress bar.
 pub fn run_with_progress(capture: &PreparedCapture, config: &SimConfig, record: Record, progress: &dyn Fn(f32)) -> Result<RunOutput, ConfigError> {
+    Ok(run_within(capture, config, record, progress, None)?.unwrap_or_else(|stopped| stopped.output))
+}
+
+/// Relative margin by which a run's lower bound must pass the bound before [`run_bounded`]
+/// stops it, so that the rounding of the two sums (a running sum of frame means here, the
+/// joints' Welford means in the metrics) can never stop a run that would have come in under.
+pub const BOUND_MARGIN: f64 = 1e-9;
+
+/// A run that [`run_bounded`] stopped: its ē²ρ could no longer come in under the bound.
+#[derive(Debug, Clone)]
+pub struct BoundExceeded {
+    /// The file frame it stopped at.
+    pub frame: usize,
+    /// What its ē²ρ is at least (the frames so far, counted over the whole range).
+    pub lower_bound: f64,
+    /// The run up to there (its metrics cover the frames simulated).
+    pub output: RunOutput,
+}
+
+/// [`run`] (recording nothing), stopped as soon as its ē²ρ is sure to be above `bound`.
+///
+/// Each frame adds its mean squared error over the figure's joints, which is at least 0, so
+/// the sum so far over the range's frame count is a lower bound of the run's ē²ρ that only
+/// grows. The tuner uses it to drop a candidate that can no longer beat an earlier one
+/// without simulating it to the end. A run that finishes is the same as [`run`]'s.
+///
+/// ```
+/// use mocapsim_bvh::{Capture, CaptureOptions};
+/// use mocapsim_sim::{run, run_bounded, PreparedCapture, Record, SimConfig};
+///
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../fixtures/bvh/141_02.bvh");
+/// let capture = PreparedCapture::new(&Capture::load(path, CaptureOptions::default()).unwrap());
+/// let config = SimConfig { frames: Some([1, 40]), ..SimConfig::default() };
+/// let whole = run(&capture, &config, Record::default()).unwrap().metrics.mean_sq_err;
+/// // Above its own error the run finishes, with the same numbers; below it, it stops early.
+/// let finished = run_bounded(&capture, &config, 2.0 * whole).unwrap().unwrap();
+/// assert_eq!(finished.metrics.mean_sq_err.to_bits(), whole.to_bits());
+/// let stopped = run_bounded(&capture, &config, 0.5 * whole).unwrap().unwrap_err();
+/// assert!(stopped.lower_bound > 0.5 * whole && stopped.lower_bound <= whole);
+/// ```
+pub fn run_bounded(capture: &PreparedCapture, config: &SimConfig, bound: f64) -> Result<Result<RunOutput, BoundExceeded>, ConfigError> {
+    run_within(capture, config, Record::default(), &|_| {}, Some(bound))
+}
+
+/// The run loop of [`run_with_progress`] and [`run_bounded`].
+fn run_within(
+    capture: &PreparedCapture,
+    config: &SimConfig,
+    record: Record,
+    progress: &dyn Fn(f32),
+    bound: Option<f64>,
+) -> Result<Result<RunOutput, BoundExceeded>, ConfigError> {
     let started = std::time::Instant::now();
     let setup = RunSetup::new(config, capture)?;
     let cuts = find_cuts(capture, setup.frames.clone(), capture.figure_height());
@@ -231,6 +283,8 @@ pub fn run_with_progress(capture: &PreparedCapture, config: &SimConfig, record: 
     };
     keep(&sim, &mut out);
     let total = range.len().max(1);
+    // Frames measured by a run that goes to the end: every frame after the first.
+    let measured = range.len().saturating_sub(1).max(1) as f64;
     let report_every = total.div_ceil(100);
     progress(0.0);
     for k in range.start + 1..range.end {
@@ -257,11 +311,24 @@ pub fn run_with_progress(capture: &PreparedCapture, config: &SimConfig, record: 
         if report.fell && sim.setup().torque.is_some() {
             break;
         }
+        if let Some(bound) = bound {
+            let lower_bound = sim.summed_frame_means() / measured;
+            if lower_bound > bound * (1.0 + BOUND_MARGIN) {
+                let frame = sim.frame();
+                finish(&sim, &mut out, started);
+                return Ok(Err(BoundExceeded { frame, lower_bound, output: out }));
+            }
+        }
     }
     progress(1.0);
+    finish(&sim, &mut out, started);
+    Ok(Ok(out))
+}
+
+/// Puts the metrics and the mean substeps of `sim` so far into `out`.
+fn finish(sim: &Simulation, out: &mut RunOutput, started: std::time::Instant) {
     out.metrics = sim.metrics(started.elapsed().as_secs_f64());
     out.info.mean_substeps = sim.substeps_used() as f64 / out.metrics.frames.max(1) as f64;
-    Ok(out)
 }
 
 fn run_info(capture: &PreparedCapture, setup: &RunSetup, sim: &Simulation) -> RunInfo {

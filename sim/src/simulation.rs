@@ -522,6 +522,12 @@ impl Simulation {
         &self.setup
     }
 
+    /// The sum over the frames measured so far of each frame's mean squared error over the
+    /// figure's joints (see [`ErrorTracker::summed_frame_means`]).
+    pub fn summed_frame_means(&self) -> f64 {
+        self.tracker.summed_frame_means()
+    }
+
     /// The metrics so far.
     pub fn metrics(&self, wall_seconds: f64) -> Metrics {
         let mut m = self.tracker.finish(&self.names, self.dt, !self.plan.links.is_empty(), self.diverged, wall_seconds);

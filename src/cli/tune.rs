@@ -69,6 +69,11 @@ pub struct TuneArgs {
     /// Search method.
     #[arg(long, value_enum, default_value_t = MethodArg::MonteCarlo)]
     pub method: MethodArg,
+    /// Monte Carlo: simulate every candidate to the end, even one that can no longer beat an
+    /// earlier candidate (by default its simulation stops there; the answer is the same, and
+    /// the log then has its error in full rather than a lower bound).
+    #[arg(long)]
+    pub exhaustive: bool,
     /// Write the best parameters and their metrics as JSON.
     #[arg(long, value_name = "tuned.json")]
     pub out: PathBuf,
@@ -117,10 +122,11 @@ struct PointRow {
     status: &'static str,
     failed_file: Option<usize>,
     failed_frame: Option<usize>,
+    lower_bound: Option<Exact>,
 }
 
 impl CsvRow for PointRow {
-    const HEADER: &'static str = "method,index,run,kf,kvc,order,mean_sq_err,var,status,failed_file,failed_frame";
+    const HEADER: &'static str = "method,index,run,kf,kvc,order,mean_sq_err,var,status,failed_file,failed_frame,lower_bound";
 }
 
 fn point_row(method: Method, e: &Evaluation) -> PointRow {
@@ -129,6 +135,11 @@ fn point_row(method: Method, e: &Evaluation) -> PointRow {
         Some(Failure::Diverged { file, frame }) => ("diverged", Some(*file), Some(*frame)),
         Some(Failure::Fell { file, frame }) => ("fell", Some(*file), Some(*frame)),
         Some(Failure::Invalid { .. }) => ("invalid", None, None),
+        Some(Failure::Pruned { file, frame, .. }) => ("pruned", Some(*file), Some(*frame)),
+    };
+    let lower_bound = match &e.failure {
+        Some(Failure::Pruned { lower_bound, .. }) => Some(Exact(*lower_bound)),
+        _ => None,
     };
     PointRow {
         method: method.name(),
@@ -142,6 +153,7 @@ fn point_row(method: Method, e: &Evaluation) -> PointRow {
         status,
         failed_file,
         failed_frame,
+        lower_bound,
     }
 }
 
@@ -185,6 +197,7 @@ pub fn run_tune(args: TuneArgs) -> Result<(), CliError> {
         runs: args.runs,
         step: args.step,
         method: Method::MonteCarlo,
+        prune: !args.exhaustive,
     };
     job.validate().map_err(|e| match e {
         TuneConfigError::Setting(e) => CliError::BadInput(format!("{}{e}", args.sim.source())),
@@ -271,13 +284,14 @@ pub fn run_tune(args: TuneArgs) -> Result<(), CliError> {
     let text = doc.to_json().map_err(|e| CliError::Failed(e.to_string()))?;
     write_bytes(&args.out, overwrite, &inputs, text.as_bytes())?;
     println!(
-        "best: kf {} kvc {} order {} → ē²ρ {:.6} BVH units² ({} simulations, {} failed){}",
+        "best: kf {} kvc {} order {} → ē²ρ {:.6} BVH units² ({} simulations, {} failed, {} stopped early as unable to beat an earlier one){}",
         exact(doc.kf),
         exact(doc.kvc),
         doc.order,
         doc.mean_sq_err.unwrap_or(f64::NAN),
         doc.evaluations,
         doc.failed,
+        doc.pruned,
         if doc.stopped { "; stopped early by Ctrl-C, best so far written" } else { "" }
     );
     println!("wrote {}", args.out.display());
@@ -307,6 +321,7 @@ mod tests {
             status: "",
             failed_file: None,
             failed_frame: None,
+            lower_bound: None,
         };
         assert_eq!(serde_header(row), PointRow::HEADER);
     }

@@ -86,6 +86,10 @@ pub struct TuneConfig {
     pub step: f64,
     /// The method.
     pub method: Method,
+    /// Monte Carlo: stop simulating a candidate as soon as it can no longer beat an earlier
+    /// candidate of its run (see [`crate::MonteCarloTuner`]); the answer is the same. `false`
+    /// scores every candidate to the end (a complete `--log`).
+    pub prune: bool,
 }
 
 impl Default for TuneConfig {
@@ -100,6 +104,7 @@ impl Default for TuneConfig {
             runs: DEFAULT_RUNS,
             step: DEFAULT_STEP,
             method: Method::MonteCarlo,
+            prune: true,
         }
     }
 }

@@ -27,7 +27,7 @@ mod outcome;
 mod tuned;
 
 pub use config::{DEFAULT_MAX_ORDER, DEFAULT_POINTS, DEFAULT_RUNS, DEFAULT_SEED, DEFAULT_STEP, Method, MethodChoice, TuneConfig, TuneConfigError};
-pub use monte_carlo::{MonteCarloTuner, best_of, draw_walk};
+pub use monte_carlo::{MonteCarloTuner, PRUNE_BLOCK, best_of, draw_walk};
 pub use nelder_mead::{NelderMeadTuner, REFINED_ORDERS};
 pub use objective::{Candidate, Evaluation, Failure, Objective};
 pub use outcome::{Control, TuneOutcome};

@@ -5,6 +5,13 @@
 //! depend on the results, so each run's candidates are drawn up front from the seed and
 //! evaluated in parallel; choosing the first strictly best candidate in the walk's order makes
 //! the answer identical to the sequential algorithm, whatever the thread count.
+//!
+//! With [`TuneConfig::prune`] (the default) the walk is evaluated in blocks of
+//! [`PRUNE_BLOCK`] candidates, after the run's first candidate alone, and a candidate's
+//! simulation stops as soon as its ē²ρ is sure to be above the best of the blocks before it
+//! ([`Objective::evaluate_within`]). Such a candidate cannot be the first strictly best: an
+//! earlier one is at least as good. So the answer is still the sequential algorithm's; the
+//! blocks do not depend on the thread count, so neither does which candidates are pruned.
 
 use crate::config::TuneConfig;
 use crate::objective::{Candidate, Evaluation, Objective};
@@ -12,6 +19,10 @@ use crate::outcome::{Control, TuneOutcome};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
+
+/// Candidates evaluated together between two updates of the pruning bound (a fixed number, so
+/// that the pruned candidates are the same on any number of threads).
+pub const PRUNE_BLOCK: usize = 32;
 
 /// Draws one run of Algorithm 1's walk from `start`: `points × orders` candidates.
 pub fn draw_walk(start: (f64, f64), points: usize, orders: &[usize], step: f64, rng: &mut ChaCha8Rng) -> Vec<Candidate> {
@@ -25,6 +36,15 @@ pub fn draw_walk(start: (f64, f64), points: usize, orders: &[usize], step: f64, 
         }
     }
     out
+}
+
+/// The index ranges a run of `len` candidates is evaluated in: all at once, or with `prune`
+/// the first alone and then blocks of [`PRUNE_BLOCK`].
+fn blocks(len: usize, prune: bool) -> Vec<std::ops::Range<usize>> {
+    if !prune {
+        return std::iter::once(0..len).collect();
+    }
+    std::iter::once(0..len.min(1)).chain((1..len).step_by(PRUNE_BLOCK).map(|start| start..(start + PRUNE_BLOCK).min(len))).collect()
 }
 
 /// The first strictly best of `evaluations`, in order.
@@ -54,20 +74,27 @@ impl<'a> MonteCarloTuner<'a> {
         for run in 0..self.config.runs {
             let walk = draw_walk(start, self.config.points, &orders, self.config.step, &mut rng);
             let offset = outcome.evaluations.len();
-            let evaluated: Vec<Option<Evaluation>> = walk
-                .par_iter()
-                .enumerate()
-                .map(|(i, &c)| {
-                    if control.stopped() {
-                        return None;
-                    }
-                    let e = self.objective.evaluate(offset + i, run, c);
-                    control.report(&e);
-                    Some(e)
-                })
-                .collect();
-            let complete = evaluated.iter().all(Option::is_some);
-            outcome.evaluations.extend(evaluated.into_iter().flatten());
+            let mut complete = true;
+            for block in blocks(walk.len(), self.config.prune) {
+                let bound = if self.config.prune { best_of(&outcome.evaluations[offset..]).and_then(|b| b.mean_sq_err) } else { None };
+                let evaluated: Vec<Option<Evaluation>> = walk[block.clone()]
+                    .par_iter()
+                    .enumerate()
+                    .map(|(i, &c)| {
+                        if control.stopped() {
+                            return None;
+                        }
+                        let e = self.objective.evaluate_within(offset + block.start + i, run, c, bound);
+                        control.report(&e);
+                        Some(e)
+                    })
+                    .collect();
+                complete = evaluated.iter().all(Option::is_some);
+                outcome.evaluations.extend(evaluated.into_iter().flatten());
+                if !complete {
+                    break;
+                }
+            }
             let best = best_of(&outcome.evaluations[offset..]).cloned();
             if let Some(b) = &best {
                 start = (b.candidate.kf, b.candidate.kvc);
@@ -82,7 +109,7 @@ impl<'a> MonteCarloTuner<'a> {
         outcome
     }
 
-    /// Algorithm 1 exactly as written: simulate, compare, step — one candidate at a time.
+    /// Algorithm 1 exactly as written (never pruned): simulate, compare, step — one candidate at a time.
     /// The parallel [`MonteCarloTuner::run`] must give the same answer; this is its reference.
     pub fn run_sequential(&self) -> TuneOutcome {
         let orders = self.config.orders();

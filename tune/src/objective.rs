@@ -1,6 +1,6 @@
 //! The objective: ē²ρ (Eq. 4) of a candidate (Kf, Kvc, n), averaged over one or more captures.
 
-use mocapsim_sim::{PreparedCapture, Record, SimConfig, run};
+use mocapsim_sim::{ControllerKind, PreparedCapture, RunOutput, SimConfig, run_bounded};
 use serde::{Deserialize, Serialize};
 
 /// A point of the search space.
@@ -38,6 +38,23 @@ pub enum Failure {
         /// Why.
         reason: String,
     },
+    /// Not a failure: its simulation was stopped in this capture at this file frame, once its
+    /// error could no longer beat an earlier candidate's (see [`Objective::evaluate_within`]).
+    Pruned {
+        /// Capture index (in the order given).
+        file: usize,
+        /// File frame number it stopped at.
+        frame: usize,
+        /// What its mean ē²ρ over the captures is at least.
+        lower_bound: f64,
+    },
+}
+
+impl Failure {
+    /// True for a candidate that failed (diverged, fell or was invalid), false for a pruned one.
+    pub fn is_failure(&self) -> bool {
+        !matches!(self, Failure::Pruned { .. })
+    }
 }
 
 /// A candidate and what it scored.
@@ -95,23 +112,32 @@ impl<'a> Objective<'a> {
 
     /// Simulates every capture with `c`.
     pub fn evaluate(&self, index: usize, run_index: usize, c: Candidate) -> Evaluation {
+        self.evaluate_within(index, run_index, c, None)
+    }
+
+    /// [`Objective::evaluate`], stopped as soon as the candidate's mean ē²ρ over the captures
+    /// is sure to be above `bound` (then it is [`Failure::Pruned`]). A candidate it does not
+    /// stop scores exactly what [`Objective::evaluate`] gives it.
+    pub fn evaluate_within(&self, index: usize, run_index: usize, c: Candidate, bound: Option<f64>) -> Evaluation {
         let mut e = Evaluation { index, run: run_index, candidate: c, mean_sq_err: None, per_file: Vec::new(), var: 0.0, failure: None };
         let config = self.config(c);
+        let n = self.captures.len().max(1) as f64;
         let mut var = 0.0;
         for (file, capture) in self.captures.iter().enumerate() {
-            match run(capture, &config, Record::default()) {
-                Err(err) => {
-                    e.failure = Some(Failure::Invalid { reason: err.to_string() });
-                    e.per_file.clear();
-                    return e;
+            // What this capture's ē²ρ may reach before the mean over all of them passes the
+            // bound, with the captures still to come at 0.
+            let budget = bound.map_or(f64::INFINITY, |b| n * b - e.per_file.iter().sum::<f64>());
+            let out = match run_bounded(capture, &config, budget) {
+                Err(err) => Err(Failure::Invalid { reason: err.to_string() }),
+                Ok(Err(stopped)) => {
+                    let lower_bound = (e.per_file.iter().sum::<f64>() + stopped.lower_bound) / n;
+                    Err(Failure::Pruned { file, frame: stopped.frame, lower_bound })
                 }
-                Ok(out) if out.metrics.diverged => {
-                    e.failure = Some(Failure::Diverged { file, frame: out.metrics.diverged_at_frame.unwrap_or(0) });
-                    e.per_file.clear();
-                    return e;
-                }
-                Ok(out) if out.metrics.fell_at_frame.is_some() && config.controller == mocapsim_sim::ControllerKind::Torque => {
-                    e.failure = Some(Failure::Fell { file, frame: out.metrics.fell_at_frame.unwrap_or(0) });
+                Ok(Ok(out)) => scored(out, file, config.controller),
+            };
+            match out {
+                Err(failure) => {
+                    e.failure = Some(failure);
                     e.per_file.clear();
                     return e;
                 }
@@ -121,9 +147,21 @@ impl<'a> Objective<'a> {
                 }
             }
         }
-        let n = self.captures.len().max(1) as f64;
         e.mean_sq_err = Some(e.per_file.iter().sum::<f64>() / n);
         e.var = var / n;
         e
+    }
+}
+
+/// A finished run of capture `file`, or why it does not score.
+fn scored(out: RunOutput, file: usize, controller: ControllerKind) -> Result<RunOutput, Failure> {
+    if out.metrics.diverged {
+        return Err(Failure::Diverged { file, frame: out.metrics.diverged_at_frame.unwrap_or(0) });
+    }
+    // A fallen `torque` figure's run stopped there, so its error covers fewer frames and must
+    // not compete.
+    match out.metrics.fell_at_frame {
+        Some(frame) if controller == ControllerKind::Torque => Err(Failure::Fell { file, frame }),
+        _ => Ok(out),
     }
 }

@@ -1,7 +1,7 @@
 //! What a search returns, and how callers watch and stop it.
 
 use crate::monte_carlo::best_of;
-use crate::objective::Evaluation;
+use crate::objective::{Evaluation, Failure};
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// How a running search reports progress and learns it should stop (Ctrl-C).
@@ -49,9 +49,15 @@ impl TuneOutcome {
         self.best = best_of(&self.evaluations).cloned();
     }
 
-    /// Number of candidates that diverged or were invalid.
+    /// Number of candidates that diverged, fell or were invalid.
     pub fn failures(&self) -> usize {
-        self.evaluations.iter().filter(|e| e.failure.is_some()).count()
+        self.evaluations.iter().filter(|e| e.failure.as_ref().is_some_and(Failure::is_failure)).count()
+    }
+
+    /// Number of candidates stopped early because they could no longer beat an earlier one
+    /// ([`Failure::Pruned`]).
+    pub fn pruned(&self) -> usize {
+        self.evaluations.iter().filter(|e| e.failure.as_ref().is_some_and(|f| !f.is_failure())).count()
     }
 
     /// The best error after each evaluation, in order (for convergence plots).

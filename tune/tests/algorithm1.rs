@@ -1,11 +1,12 @@
 //! Algorithm 1 drawn up front and evaluated in parallel gives exactly the sequential
-//! algorithm's answer, for any thread count; diverged candidates are recorded and never chosen;
+//! algorithm's answer, for any thread count, and so does it with pruning (each pruned candidate
+//! really is worse than an earlier one); diverged candidates are recorded and never chosen;
 //! chained runs start from the previous run's best; Nelder–Mead beats the walk's best with
 //! fewer simulations.
 
 use mocapsim_bvh::{Capture, CaptureOptions};
 use mocapsim_sim::{ControllerKind, PreparedCapture, SimConfig};
-use mocapsim_tune::{Control, Evaluation, Method, MonteCarloTuner, Objective, TuneConfig, tune};
+use mocapsim_tune::{Control, Evaluation, Failure, Method, MonteCarloTuner, Objective, TuneConfig, tune};
 use std::sync::atomic::AtomicBool;
 
 fn capture(name: &str, frames: [usize; 2]) -> (PreparedCapture, SimConfig) {
@@ -29,7 +30,7 @@ fn run(captures: &[PreparedCapture], config: &TuneConfig, threads: usize) -> moc
 fn parallel_equals_sequential_for_any_thread_count() {
     let (c, base) = capture("141_02.bvh", [1, 60]);
     let captures = vec![c];
-    let config = TuneConfig { base, points: 6, max_order: 7, seed: 42, runs: 2, step: 4.0, ..TuneConfig::default() };
+    let config = TuneConfig { base, points: 6, max_order: 7, seed: 42, runs: 2, step: 4.0, prune: false, ..TuneConfig::default() };
     let sequential = MonteCarloTuner::new(Objective::new(&captures, config.base.clone()), config.clone()).run_sequential();
     assert_eq!(sequential.evaluations.len(), 2 * 6 * 3);
     for threads in [1, 2, 3] {
@@ -47,12 +48,54 @@ fn parallel_equals_sequential_for_any_thread_count() {
 }
 
 #[test]
+fn pruning_keeps_the_answer_and_prunes_only_candidates_worse_than_an_earlier_one() {
+    let (c, base) = capture("141_02.bvh", [1, 60]);
+    let captures = vec![c];
+    // Enough points for blocks after the first (1 + 32 + …), and steps wide enough to reach
+    // candidates far worse than the seed.
+    let config = TuneConfig { base, points: 14, max_order: 7, seed: 42, runs: 2, step: 4.0, ..TuneConfig::default() };
+    assert!(config.prune, "pruning is the default");
+    let sequential = MonteCarloTuner::new(Objective::new(&captures, config.base.clone()), config.clone()).run_sequential();
+    let pruned = run(&captures, &config, 2);
+    assert_eq!(pruned.evaluations.len(), sequential.evaluations.len());
+    assert_eq!(pruned.best.as_ref().map(key), sequential.best.as_ref().map(key));
+    let bests = |o: &mocapsim_tune::TuneOutcome| o.run_bests.iter().map(|b| b.as_ref().map(key)).collect::<Vec<_>>();
+    assert_eq!(bests(&pruned), bests(&sequential));
+    assert!(pruned.pruned() > 0, "this walk has candidates worse than its seed");
+    assert!(pruned.pruned() < pruned.evaluations.len());
+    for (p, s) in pruned.evaluations.iter().zip(&sequential.evaluations) {
+        assert_eq!((p.index, p.run, p.candidate), (s.index, s.run, s.candidate));
+        let Some(Failure::Pruned { lower_bound, .. }) = p.failure else {
+            // Not pruned: scored (or failed) exactly as the whole simulation does.
+            assert_eq!(key(p), key(s), "candidate {}", p.index);
+            continue;
+        };
+        // The bound it was stopped at is below its whole error, which an earlier candidate of
+        // its run beats or equals.
+        let earlier = sequential.evaluations[..s.index].iter().filter(|e| e.run == s.run).filter_map(|e| e.mean_sq_err).fold(f64::INFINITY, f64::min);
+        if let Some(whole) = s.mean_sq_err {
+            assert!(lower_bound <= whole * (1.0 + 1e-9), "candidate {}: bound {lower_bound} above its error {whole}", p.index);
+            assert!(whole >= earlier, "candidate {}: {whole} would have beaten {earlier}", p.index);
+        }
+        assert!(lower_bound > earlier, "candidate {}: stopped at {lower_bound}, not above {earlier}", p.index);
+    }
+    // Which candidates are pruned does not depend on the thread count.
+    for threads in [1, 3] {
+        let other = run(&captures, &config, threads);
+        let a: Vec<_> = other.evaluations.iter().map(|e| (key(e), e.failure.clone())).collect();
+        let b: Vec<_> = pruned.evaluations.iter().map(|e| (key(e), e.failure.clone())).collect();
+        assert_eq!(a, b, "{threads} threads");
+    }
+}
+
+#[test]
 fn diverged_candidates_are_recorded_and_never_chosen() {
     let (c, base) = capture("02_01.bvh", [1, 120]);
     let captures = vec![c];
     // A walk from a stable pair (Kf 200 is below the paper's law's limit of 2/h = 240 at 120 fps)
     // with steps so wide that its later candidates, with Kvc at −49 and below, fly apart.
-    let config = TuneConfig { base, seed_kf: Some(200.0), points: 4, max_order: 3, step: 60.0, seed: 3, ..TuneConfig::default() };
+    // Unpruned, so that every failing candidate runs until it fails.
+    let config = TuneConfig { base, seed_kf: Some(200.0), points: 4, max_order: 3, step: 60.0, seed: 3, prune: false, ..TuneConfig::default() };
     let outcome = run(&captures, &config, 2);
     assert!(outcome.failures() > 0);
     assert!(outcome.failures() < outcome.evaluations.len(), "this walk reaches stable candidates too");
