@@ -77,7 +77,7 @@ done
 
 # Convergence of both methods on 141_02.
 "$bin" tune "$here/fixtures/bvh/141_02.bvh" --controller paper --unit-scale 1 --points 100 --max-order 19 --seed 1 \
-  --method both --plot "$here/docs/tune_convergence.png" --out "$tmp/both.json" --force > "$out/tune_methods.txt" 2>&1
+  --method both --exhaustive --plot "$here/docs/tune_convergence.png" --out "$tmp/both.json" --force > "$out/tune_methods.txt" 2>&1
 python3 -c "import json; v=json.load(open('$tmp/both.json')); [print(m['method'], m['evaluations'], m['best']) for m in v['methods']]" >> "$out/tune_methods.txt"
 # Generated animations: each example scenario against the unscaled run (kick_base.toml) on a
 # shared file: the Table 3 figures, the error of each run against the capture, how far the

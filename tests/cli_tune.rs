@@ -79,6 +79,7 @@ fn pruned_candidates_are_logged_with_their_bound_and_exhaustive_gives_the_same_a
         assert_eq!(pruned[key], full[key], "{key}");
     }
     assert_eq!(full["pruned"], 0);
+    assert_eq!((&pruned["prune"], &full["prune"]), (&serde_json::json!(true), &serde_json::json!(false)));
     let count = pruned["pruned"].as_u64().unwrap();
     assert!(count > 0, "{pruned}");
     assert_eq!(pruned["methods"][0]["pruned"], count);

@@ -43,13 +43,18 @@ pub struct TunedParams {
     /// The best candidate's ē²ρ on each capture.
     #[serde(default)]
     pub per_file_mean_sq_err: Vec<f64>,
-    /// Candidates that diverged, fell or were invalid, over every method.
+    /// Candidates that diverged, fell or were invalid, over every method (with pruning, those
+    /// that did so before they were pruned).
     #[serde(default)]
     pub failed: usize,
     /// Candidates whose simulation stopped early because they could no longer beat an
     /// earlier one (Monte Carlo's pruning), over every method.
     #[serde(default)]
     pub pruned: usize,
+    /// Whether the Monte Carlo search pruned (`false` with `--exhaustive`, and in files
+    /// written before pruning existed).
+    #[serde(default)]
+    pub prune: bool,
     /// The search was stopped early (Ctrl-C).
     #[serde(default)]
     pub stopped: bool,

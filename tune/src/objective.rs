@@ -1,6 +1,6 @@
 //! The objective: ē²ρ (Eq. 4) of a candidate (Kf, Kvc, n), averaged over one or more captures.
 
-use mocapsim_sim::{ControllerKind, PreparedCapture, RunOutput, SimConfig, run_bounded};
+use mocapsim_sim::{BOUND_MARGIN, ControllerKind, PreparedCapture, RunOutput, SimConfig, run_bounded};
 use serde::{Deserialize, Serialize};
 
 /// A point of the search space.
@@ -66,13 +66,13 @@ pub struct Evaluation {
     pub run: usize,
     /// The point.
     pub candidate: Candidate,
-    /// Mean over captures of ē²ρ; `None` when the candidate failed.
+    /// Mean over captures of ē²ρ; `None` when the candidate failed or was pruned.
     pub mean_sq_err: Option<f64>,
-    /// ē²ρ per capture (empty when the candidate failed).
+    /// ē²ρ per capture (empty when the candidate failed or was pruned).
     pub per_file: Vec<f64>,
-    /// σ²ρ averaged over captures (0 when the candidate failed).
+    /// σ²ρ averaged over captures (0 when the candidate failed or was pruned).
     pub var: f64,
-    /// Why it failed, if it did.
+    /// Why it has no error: it failed, or it was pruned.
     pub failure: Option<Failure>,
 }
 
@@ -125,8 +125,9 @@ impl<'a> Objective<'a> {
         let mut var = 0.0;
         for (file, capture) in self.captures.iter().enumerate() {
             // What this capture's ē²ρ may reach before the mean over all of them passes the
-            // bound, with the captures still to come at 0.
-            let budget = bound.map_or(f64::INFINITY, |b| n * b - e.per_file.iter().sum::<f64>());
+            // bound, with the captures still to come at 0; the margin is taken on the whole
+            // (`n·b`), so that a capture carrying a small share of it is not cut by rounding.
+            let budget = bound.map_or(f64::INFINITY, |b| n * b * (1.0 + BOUND_MARGIN) - e.per_file.iter().sum::<f64>());
             let out = match run_bounded(capture, &config, budget) {
                 Err(err) => Err(Failure::Invalid { reason: err.to_string() }),
                 Ok(Err(stopped)) => {

@@ -60,6 +60,7 @@ pub fn tuned_params(config: &TuneConfig, runs: &[MethodRun], job: JobFacts) -> O
         per_file_mean_sq_err: best.per_file.clone(),
         failed: runs.iter().map(|r| r.outcome.failures()).sum(),
         pruned: runs.iter().map(|r| r.outcome.pruned()).sum(),
+        prune: config.prune,
         stopped: runs.iter().any(|r| r.outcome.stopped),
         seed: config.seed,
         points: config.points,

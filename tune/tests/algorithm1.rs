@@ -47,16 +47,12 @@ fn parallel_equals_sequential_for_any_thread_count() {
     assert!(sequential.run_bests[1].as_ref().unwrap().mean_sq_err <= first_best.mean_sq_err);
 }
 
-#[test]
-fn pruning_keeps_the_answer_and_prunes_only_candidates_worse_than_an_earlier_one() {
-    let (c, base) = capture("141_02.bvh", [1, 60]);
-    let captures = vec![c];
-    // Enough points for blocks after the first (1 + 32 + …), and steps wide enough to reach
-    // candidates far worse than the seed.
-    let config = TuneConfig { base, points: 14, max_order: 7, seed: 42, runs: 2, step: 4.0, ..TuneConfig::default() };
+/// Checks a pruned search of `captures` under `config` against the sequential, unpruned
+/// algorithm: the same answers, and every pruned candidate worse than an earlier one of its run.
+fn check_pruning(captures: &[PreparedCapture], config: &TuneConfig) {
     assert!(config.prune, "pruning is the default");
-    let sequential = MonteCarloTuner::new(Objective::new(&captures, config.base.clone()), config.clone()).run_sequential();
-    let pruned = run(&captures, &config, 2);
+    let sequential = MonteCarloTuner::new(Objective::new(captures, config.base.clone()), config.clone()).run_sequential();
+    let pruned = run(captures, config, 2);
     assert_eq!(pruned.evaluations.len(), sequential.evaluations.len());
     assert_eq!(pruned.best.as_ref().map(key), sequential.best.as_ref().map(key));
     let bests = |o: &mocapsim_tune::TuneOutcome| o.run_bests.iter().map(|b| b.as_ref().map(key)).collect::<Vec<_>>();
@@ -81,11 +77,28 @@ fn pruning_keeps_the_answer_and_prunes_only_candidates_worse_than_an_earlier_one
     }
     // Which candidates are pruned does not depend on the thread count.
     for threads in [1, 3] {
-        let other = run(&captures, &config, threads);
+        let other = run(captures, config, threads);
         let a: Vec<_> = other.evaluations.iter().map(|e| (key(e), e.failure.clone())).collect();
         let b: Vec<_> = pruned.evaluations.iter().map(|e| (key(e), e.failure.clone())).collect();
         assert_eq!(a, b, "{threads} threads");
     }
+}
+
+#[test]
+fn pruning_keeps_the_answer_and_prunes_only_candidates_worse_than_an_earlier_one() {
+    let (c, base) = capture("141_02.bvh", [1, 60]);
+    // Enough points for blocks after the first (1 + 32 + …), and steps wide enough to reach
+    // candidates far worse than the seed.
+    check_pruning(&[c], &TuneConfig { base, points: 14, max_order: 7, seed: 42, runs: 2, step: 4.0, ..TuneConfig::default() });
+}
+
+#[test]
+fn pruning_keeps_the_answer_over_two_captures_and_chained_runs() {
+    let (a, base) = capture("141_02.bvh", [1, 40]);
+    let (b, _) = capture("12_01.bvh", [1, 40]);
+    // Each capture gets what the mean over both leaves it: a bound applied to one capture alone
+    // would stop candidates that could still win (caught here).
+    check_pruning(&[a, b], &TuneConfig { base, points: 12, max_order: 5, seed: 7, runs: 3, step: 1.0, ..TuneConfig::default() });
 }
 
 #[test]
