@@ -102,6 +102,15 @@ fn pruning_keeps_the_answer_over_two_captures_and_chained_runs() {
 }
 
 #[test]
+fn a_later_runs_bound_comes_from_that_run_alone() {
+    let (c, base) = capture("141_02.bvh", [1, 40]);
+    // From a poor seed (Kf 15) the first run's best is better than the later runs' seeds: a
+    // bound taken from earlier runs would stop a later run's candidate that beats everything
+    // before it in its own run (caught here).
+    check_pruning(&[c], &TuneConfig { base, seed_kf: Some(15.0), points: 12, max_order: 7, seed: 4, runs: 3, step: 2.0, ..TuneConfig::default() });
+}
+
+#[test]
 fn diverged_candidates_are_recorded_and_never_chosen() {
     let (c, base) = capture("02_01.bvh", [1, 120]);
     let captures = vec![c];
