@@ -169,6 +169,11 @@ impl ErrorTracker {
         self.per_frame_sum += frame_mean;
     }
 
+    /// The last frame's mean squared error over the counted joints (0 before any frame).
+    pub fn last_frame_mean(&self) -> f64 {
+        self.per_frame.last().copied().unwrap_or(0.0)
+    }
+
     /// The sum over the frames so far of each frame's mean squared error over the counted
     /// joints. Every term is at least 0, so once a run of `frames` frames has this much, its
     /// ē²ρ will be at least `summed_frame_means() / frames`: a lower bound that only grows.

@@ -194,7 +194,7 @@ impl Simulation {
             last_limited: Vec::new(),
             cuts: Vec::new(),
             // The capture's own frame (`start` may be smoothed targets).
-            mover_offset: mover_offset(&setup, rig.positions(frame.saturating_sub(rig.first_frame).min(rig.frame_count().saturating_sub(1)))),
+            mover_offset: mover_offset(&setup, rig.positions(setup.frames.start)),
             world,
             controller,
             names: rig.names.clone(),
@@ -442,9 +442,7 @@ impl Simulation {
         if self.fell.is_none() && root_off > FALL_DISTANCE {
             self.fell = Some(self.frame);
         }
-        let figure = &self.sq_errors[self.setup.figure_joints().first().min(self.sq_errors.len())..];
-        let mean = figure.iter().sum::<f64>() / figure.len().max(1) as f64;
-        Ok(StepReport { frame: self.frame, mean_sq_err: mean, fell: self.fell.is_some() })
+        Ok(StepReport { frame: self.frame, mean_sq_err: self.tracker.last_frame_mean(), fell: self.fell.is_some() })
     }
 
     /// Physics substeps taken so far, over all frames.
