@@ -29,7 +29,7 @@ fn control_loop(c: &mut Criterion) {
     let mut g = c.benchmark_group("control_loop");
     g.throughput(Throughput::Elements(1));
     // The `torque` frame beside the `pd` one: the contact problem, the Newton–Euler pass, the
-    // link motors and its physics rate of at least 480 Hz (4 substeps a frame here).
+    // link motors and its physics rate of at least 960 Hz (8 substeps a frame here).
     for (law, config) in [("pd", &pd), ("torque", &torque)] {
         let id = if law == "pd" { format!("one_frame/constrained/{name}") } else { format!("one_frame/torque/{name}") };
         g.bench_function(id, |b| {

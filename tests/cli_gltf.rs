@@ -40,8 +40,9 @@ fn simulate_writes_glb_and_gltf_that_the_validator_accepts() {
     }
 }
 
-/// A torque run's links open by millimetres under the figure's weight, so its export moves
-/// those joints: their nodes get translation channels beside the root's. Played back as a reader
+/// A torque run's links open by millimetres under the figure's weight (here at 4 substeps a
+/// frame, a quarter of its default physics rate, where they open past the export's tolerance),
+/// so its export moves those joints: their nodes get translation channels beside the root's. Played back as a reader
 /// plays it (the `gltf` crate, LINEAR keys, node transforms composed down the tree), every joint
 /// is within 1 mm of the simulated one at every frame, in glTF's metres and +Y up; and the
 /// validator accepts the file.
@@ -58,6 +59,8 @@ fn a_torque_export_plays_back_where_the_simulation_is() {
         "torque",
         "--frames",
         "1:60",
+        "--substeps",
+        "4",
         "--out",
         glb.to_str().unwrap(),
         "--positions-out",

@@ -280,10 +280,14 @@ pub const PD_MAX_KF_PER_FPS: f64 = 0.75;
 /// The default figure mass of the `torque` controller (kg).
 pub const DEFAULT_BODY_MASS: f64 = 70.0;
 
-/// The default target smoothing of the `torque` controller (seconds): a Gaussian of 1/60 s
-/// standard deviation leaves a walk's joint paths within a millimetre and cuts the
-/// second-difference noise of a 120 fps capture by an order of magnitude.
-pub const TORQUE_DEFAULT_SMOOTHING: f64 = 1.0 / 60.0;
+/// The default target smoothing of the `torque` controller (seconds): a Gaussian of 35 ms
+/// standard deviation (half power at 3.8 Hz) cuts the second-difference noise of a 120 fps
+/// capture by well over an order of magnitude, so the link motors stop chasing it: on the
+/// shared walks, at the 960 Hz physics rate, the stance feet skate about half as much as with
+/// 1/60 s (02_01 0.78 against 1.44 mm per frame; 12_01 1.11 against 1.91) and the residual
+/// falls by a third to a half, while the mean joint error stays within 1 mm of what it was on
+/// the walks (docs/results.md, section 6).
+pub const TORQUE_DEFAULT_SMOOTHING: f64 = 0.035;
 
 impl SimConfig {
     /// The controller parameters for a capture stepped every `frame_time` seconds, with the

@@ -9,10 +9,14 @@ pub const DEMANDING_ACCELERATION: f32 = 98.1;
 /// The slowest physics step rate under the `torque` law with adaptive substeps, steps per
 /// second: its links and ground contacts carry the figure's weight, which two sweeps a 120 fps
 /// frame do not hold (on 02_01, 1–2 substeps let a stance foot's links part by 7 cm; 4 keep
-/// them within 3 mm). A rate, not a count per frame: a 30 fps capture takes 16 substeps a frame
-/// (with 4, `animdrawings_fair1_dab`'s torque figure diverged at frame 30). Only with adaptive
-/// substeps: `--substeps N` takes N, and [`MAX_SUBSTEPS`] caps it below 15 fps.
-pub const TORQUE_MIN_STEP_RATE_HZ: f64 = 480.0;
+/// them within 3 mm, 8 within 0.7 mm). 960 Hz rather than 480: with the wider target smoothing
+/// ([`crate::config::TORQUE_DEFAULT_SMOOTHING`]) it halves the walks' foot skating and residual
+/// (02_01: 1.44 → 0.78 mm per frame, 2.7 → 1.2 % of the weight; docs/results.md, section 6), for
+/// 1.3–1.5× the run's time; 1920 Hz gives nothing more. A rate, not a count per frame: a 30 fps
+/// capture takes 32 substeps a frame (with 4, `animdrawings_fair1_dab`'s torque figure diverged
+/// at frame 30). Only with adaptive substeps: `--substeps N` takes N, and [`MAX_SUBSTEPS`] caps
+/// it below 30 fps.
+pub const TORQUE_MIN_STEP_RATE_HZ: f64 = 960.0;
 
 /// Frames needing more than this many substeps get extra solver sweeps too.
 pub const DEMANDING_SUBSTEPS: usize = 5;
@@ -90,19 +94,19 @@ mod tests {
     #[test]
     fn torque_keeps_its_step_rate_only_with_adaptive_substeps() {
         let torque = |dt: f64| StepRule::with(Substeps::Adaptive, true, dt, 1.0).plan(0.0, 0.0);
-        assert_eq!(torque(1.0 / 120.0).substeps, 4);
-        assert_eq!(torque(1.0 / 100.0).substeps, 5);
-        assert_eq!(torque(1.0 / 60.0).substeps, 8);
+        assert_eq!(torque(1.0 / 120.0).substeps, 8);
+        assert_eq!(torque(1.0 / 100.0).substeps, 10);
+        assert_eq!(torque(1.0 / 60.0).substeps, 16);
         // Frame times as files write them.
-        assert_eq!(torque(0.0166667).substeps, 8);
-        assert_eq!(torque(0.016667).substeps, 8);
-        assert_eq!(torque(0.0083333).substeps, 4);
-        assert_eq!(torque(0.0083334).substeps, 4);
-        assert_eq!(torque(0.041667).substeps, 20);
-        assert_eq!(torque(0.01).substeps, 5);
-        assert_eq!(torque(0.011).substeps, 6, "5.28 is not near a whole number: rounded up");
-        assert_eq!(torque(1.0 / 30.0), StepPlan { substeps: 16, demanding: false }, "a floor is not a violent frame");
-        assert_eq!(torque(1.0 / 480.0).substeps, 1);
+        assert_eq!(torque(0.0166667).substeps, 16);
+        assert_eq!(torque(0.016667).substeps, 16);
+        assert_eq!(torque(0.0083333).substeps, 8);
+        assert_eq!(torque(0.0083334).substeps, 8);
+        assert_eq!(torque(0.041667).substeps, MAX_SUBSTEPS, "24 fps needs 40: capped");
+        assert_eq!(torque(0.01).substeps, 10);
+        assert_eq!(torque(0.011).substeps, 11, "10.56 is not near a whole number: rounded up");
+        assert_eq!(torque(1.0 / 30.0), StepPlan { substeps: 32, demanding: false }, "a floor is not a violent frame");
+        assert_eq!(torque(1.0 / 960.0).substeps, 1);
         assert_eq!(StepRule::with(Substeps::Fixed(2), true, 1.0 / 30.0, 1.0).plan(0.0, 0.0).substeps, 2);
         assert_eq!(StepRule::with(Substeps::Adaptive, false, 1.0 / 30.0, 1.0).plan(0.0, 0.0).substeps, 1);
     }

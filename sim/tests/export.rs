@@ -72,7 +72,11 @@ fn an_exact_export_reproduces_every_model_within_the_tolerance() {
     let rotations = |j: &mocapsim_bvh::Joint| j.channels.iter().copied().filter(|c| c.is_rotation()).collect::<Vec<_>>();
     let mut moved_by_torque = 0;
     for (model, controller) in runs {
-        let config = SimConfig { model, controller, frames: Some([1, 60]), ..SimConfig::default() };
+        // The torque figure at 4 substeps a frame (240 Hz, a quarter of its default rate): its
+        // links, which carry the weight, then open past the tolerance, the case this test is
+        // for. At the default rate they stay within it on these frames.
+        let substeps = (controller == ControllerKind::Torque).then_some(4);
+        let config = SimConfig { model, controller, frames: Some([1, 60]), substeps, ..SimConfig::default() };
         let out = run(&prepared, &config, Record { poses: true, ..Record::default() }).unwrap();
         let exported = simulated_bvh(&capture, &prepared, &out).unwrap();
         let again = Bvh::parse(exported.to_bvh_string().as_bytes(), "exported").unwrap();
@@ -91,7 +95,7 @@ fn an_exact_export_reproduces_every_model_within_the_tolerance() {
         }
         // Measured: pd independent 0 moving joints, skeleton 9, constrained 0 (a CMU rig's
         // links open by less than the tolerance: the export stays the original rig), paper 3,
-        // torque 6.
+        // torque at 4 substeps 7.
         match (model, controller) {
             (BodyModel::Constrained, ControllerKind::Pd) => assert_eq!(moving_joints(&again), 0, "pd's links stay within the tolerance"),
             (_, ControllerKind::Torque) => moved_by_torque = moving_joints(&again),

@@ -152,7 +152,7 @@ pub struct SimArgs {
     /// torque: the largest torque any joint may apply (feed-forward and motor feedback together; not a locked joint's lock), N·m [default: no limit].
     #[arg(long, value_name = "N·m")]
     pub max_torque: Option<f64>,
-    /// torque: standard deviation of the targets' Gaussian smoothing, seconds; 0 turns it off [default: 1/60].
+    /// torque: standard deviation of the targets' Gaussian smoothing, seconds; 0 turns it off [default: 0.035].
     #[arg(long, value_name = "SECONDS")]
     pub target_smoothing: Option<f64>,
 }
