@@ -33,7 +33,8 @@ fn tree() -> Vec<(Option<usize>, Vec3)> {
 }
 
 fn run(multibody: bool, iters: usize, steps: usize) -> (f64, Vec3) {
-    let mut world = PhysicsWorld { integration_parameters: IntegrationParameters { dt: 1.0 / 120.0, ..Default::default() }, ..PhysicsWorld::default() };
+    let mut world =
+        PhysicsWorld { integration_parameters: IntegrationParameters { dt: 1.0 / 120.0, ..Default::default() }, ..PhysicsWorld::default() };
     world.integration_parameters.num_solver_iterations = iters;
     let t = tree();
     let mut base = Vec::new();
@@ -41,12 +42,11 @@ fn run(multibody: bool, iters: usize, steps: usize) -> (f64, Vec3) {
     for (parent, off) in &t {
         let b = parent.map_or(Vec3::new(0.0, 1.0, 0.0), |p: usize| base[p] + *off);
         base.push(b);
-        let h = world.insert_body(
-            RigidBodyBuilder::dynamic()
-                .translation(b)
-                .can_sleep(false)
-                .additional_mass_properties(MassProperties::new(Vec3::ZERO, 1.0, Vec3::new(0.01, 0.002, 0.01))),
-        );
+        let h = world.insert_body(RigidBodyBuilder::dynamic().translation(b).can_sleep(false).additional_mass_properties(MassProperties::new(
+            Vec3::ZERO,
+            1.0,
+            Vec3::new(0.01, 0.002, 0.01),
+        )));
         handles.push(h);
     }
     for (i, (parent, off)) in t.iter().enumerate() {
@@ -78,7 +78,12 @@ fn main() {
         for round in 0..3 {
             let (imp, pi) = run(false, iters, 2000);
             let (mb, pm) = run(true, iters, 2000);
-            println!("iters {iters} round {round}: impulse joints {imp:.1} us/step (hand at {:.2?}), multibody {mb:.1} us/step (hand at {:.2?}), ratio {:.0}", pi.to_array(), pm.to_array(), mb / imp);
+            println!(
+                "iters {iters} round {round}: impulse joints {imp:.1} us/step (hand at {:.2?}), multibody {mb:.1} us/step (hand at {:.2?}), ratio {:.0}",
+                pi.to_array(),
+                pm.to_array(),
+                mb / imp
+            );
         }
     }
 }

@@ -70,7 +70,7 @@ impl StepRule {
 /// The substeps that keep a frame of `dt` seconds at or above [`TORQUE_MIN_STEP_RATE_HZ`]
 /// (4 at 120 fps, 8 at 60, 16 at 30).
 fn torque_min_substeps(dt: f64) -> usize {
-    // Frame times are written rounded (0.0166667 for 1/60 s gives 8.000016): a count within
+    // Frame times are written rounded (0.0166667 for 1/60 s gives 16.00003): a count within
     // 0.1 % of a whole number is that number, not the next.
     let exact = TORQUE_MIN_STEP_RATE_HZ * dt;
     let nearest = exact.round();
