@@ -123,6 +123,11 @@ pub struct BodySpec {
     /// `torque` controller's feet, whose bone runs from the ankle to the toe and so would
     /// stand on its toe alone; see [`heel_point`]).
     pub heel: Option<Vec3>,
+    /// A toe tip: a ball collider of [`TOE_RADIUS_FRACTION`] of the body's radius at this point
+    /// of the body frame (the
+    /// `torque` controller's feet whose bone ends at the ball of the foot, as CMU's `ToeBase`
+    /// does, so that they push off from their toes; see [`toe_point`]).
+    pub toe: Option<Vec3>,
 }
 
 impl BodySpec {
@@ -316,6 +321,7 @@ impl BodyPlan {
                 ground_contact,
                 inertia_radius,
                 heel: None,
+                toe: None,
             };
             // The bones leaving this body's point join it: a capsule's base (its siblings), or in
             // the skeleton models a sphere's own joint (a root or floating joint and its bones).
@@ -362,6 +368,7 @@ impl BodyPlan {
             anthropometric_masses(&mut bodies, capture, setup, torque.body_mass);
             for b in bodies.iter_mut() {
                 b.heel = heel_point(b, capture, setup);
+                b.toe = toe_point(b, capture, setup);
             }
         }
         Ok(BodyPlan { bodies, links, reference, body_of_joint, root_joint })
@@ -526,6 +533,43 @@ pub fn heel_point(body: &BodySpec, capture: &PreparedCapture, setup: &RunSetup) 
     let origin = (p[ankle] + p[body.joint]) * 0.5;
     let local = capture.rotations(k)[ankle].inverse() * ((heel - origin) * setup.space.scale);
     Some(local.as_vec3())
+}
+
+/// The radius of a foot's toe-tip ball ([`BodySpec::toe`]) as a fraction of the foot's. A ball
+/// as wide as the foot caught the floor in the swing: CMU 131_01's torque figure stumbled
+/// (18 mm of penetration, its residual-off run down from 993 frames to 322); at 0.3, 5 mm and
+/// all 993.
+pub const TOE_RADIUS_FRACTION: f32 = 0.3;
+
+/// Where a foot's toes end, in the foot body's frame: the toes' length (the End Site OFFSET of
+/// the body's joint) ahead of the ball of the foot along the foot's heading, at the frame where
+/// the ankle is lowest (the foot flat, as for [`heel_point`]).
+/// Only for a foot-class body whose joint has no joint below it but an End Site (CMU's foot
+/// ends at `ToeBase`, and its End Site is the toes, about half the foot's length further);
+/// without it a foot pushes off from the ball of the foot, which then slides along the floor
+/// at every toe-off (02_01: 0.78 mm of skating per frame, 0.45 with the toes; docs/results.md,
+/// section 6). Only with a ground. (Posing the End Site as the capture poses the toes at that
+/// frame put the tip 1.5 cm under the ball of the foot on 12_01 and 1 cm above it on 02_01.)
+pub fn toe_point(body: &BodySpec, capture: &PreparedCapture, setup: &RunSetup) -> Option<Vec3> {
+    let ground = setup.ground?;
+    let (base, toe) = (body.base?, body.joint);
+    let end = capture.end_site[toe]?;
+    let is_foot = |j: usize| Segment::of_joint(&capture.names[j]) == Segment::Foot;
+    if !is_foot(base) || capture.parent.iter().any(|&p| p == Some(toe)) {
+        return None;
+    }
+    let floor = ground.floor;
+    let k =
+        setup.frames.clone().min_by(|&a, &b| floor.height_of(capture.positions(a)[base]).total_cmp(&floor.height_of(capture.positions(b)[base])))?;
+    let (p, r) = (capture.positions(k), capture.rotations(k));
+    let bone = p[toe] - p[base];
+    let heading = (bone - bone.dot(floor.normal) * floor.normal).normalize_or_zero();
+    // The toes lie flat when the foot does: the tip is the toes' length ahead of the ball of
+    // the foot along the foot's heading, its ball's bottom level with the foot capsule's.
+    let radius = f64::from(body.shape.radius()) / setup.space.scale;
+    let tip = p[toe] + heading * end.length() - f64::from(1.0 - TOE_RADIUS_FRACTION) * radius * floor.normal;
+    let origin = (p[base] + p[toe]) * 0.5;
+    Some((r[base].inverse() * ((tip - origin) * setup.space.scale)).as_vec3())
 }
 
 /// The lightest body the anthropometric split makes, as a fraction of the figure's mass:

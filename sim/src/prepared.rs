@@ -51,6 +51,9 @@ pub struct PreparedCapture {
     /// Each joint's local translation at the first motion frame (its OFFSET, or the position
     /// channels' value), which sets its bone's length.
     pub bone_offset: Vec<DVec3>,
+    /// Each joint's End Site OFFSET (the first, where a joint has several), file units; `None`
+    /// for a joint without one. A foot's End Site is where its toes end.
+    pub end_site: Vec<Option<DVec3>>,
     /// Joints whose position channels move them relative to their parent during the motion
     /// (a root's translation carried by a child joint): no rigid bone can span them, so they
     /// get free bodies of their own, like roots.
@@ -122,6 +125,7 @@ impl PreparedCapture {
             parent: entries.iter().map(|&e| sk.joint(e).parent.map(|p| joint_of_entry[p])).collect(),
             has_rotation: entries.iter().map(|&e| sk.joint(e).channels.iter().any(|c| c.is_rotation())).collect(),
             bone_offset,
+            end_site: entries.iter().map(|&e| sk.children(e).find(|&c| sk.joint(c).is_end_site()).map(|c| sk.joint(c).offset)).collect(),
             floating,
             first_frame: range.start,
             frame_time: capture.bvh.motion.frame_time(),

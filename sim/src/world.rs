@@ -2,7 +2,7 @@
 //! Rapier's own [`PhysicsWorld`], and the few operations the simulation loop needs (state,
 //! forces, one step, joint gaps) by body and link index.
 
-use crate::body_plan::{BodyPlan, BodyShape, BodySpec};
+use crate::body_plan::{BodyPlan, BodyShape, BodySpec, TOE_RADIUS_FRACTION};
 use crate::controller::BodyState;
 use crate::setup::RunSetup;
 use glam::{Quat, Vec3};
@@ -171,6 +171,14 @@ impl SkeletonWorld {
                 }
                 if let (Some(heel), BodyShape::Capsule { radius, .. }) = (spec.heel, spec.shape) {
                     let ball = ColliderBuilder::ball(radius).translation(heel).density(0.0).friction(ground.friction).collision_groups(BODY_GROUPS);
+                    physics.insert_collider(ball, Some(h));
+                }
+                if let (Some(toe), BodyShape::Capsule { radius, .. }) = (spec.toe, spec.shape) {
+                    let ball = ColliderBuilder::ball(radius * TOE_RADIUS_FRACTION)
+                        .translation(toe)
+                        .density(0.0)
+                        .friction(ground.friction)
+                        .collision_groups(BODY_GROUPS);
                     physics.insert_collider(ball, Some(h));
                 }
             }

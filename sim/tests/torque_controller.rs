@@ -7,7 +7,7 @@
 
 use glam::DVec3;
 use mocapsim_bvh::{Bvh, Capture, CaptureOptions, Motion, TPosePolicy, write_bvh};
-use mocapsim_sim::{BodyModel, ControllerKind, JointFrame, PreparedCapture, Record, SimConfig, Simulation, run};
+use mocapsim_sim::{BodyModel, BodyShape, ControllerKind, JointFrame, PreparedCapture, Record, SimConfig, Simulation, run};
 use std::f64::consts::{PI, TAU};
 
 fn fixture(name: &str) -> PreparedCapture {
@@ -163,6 +163,37 @@ fn a_walk_is_carried_by_the_ground_with_a_small_residual() {
     assert!(pd.joints.iter().all(|j| j.torque_rms_nm.is_none()));
     // The masses are de Leva's over 70 kg.
     assert!((out.info.body_mass - 70.0).abs() < 1.0, "{} kg", out.info.body_mass);
+}
+
+/// CMU's foot bone ends at the ball of the foot (`ToeBase`); the toes are its End Site. The
+/// feet get a toe tip there, so the figure rolls over its toes at toe-off instead of dragging
+/// the ball of the foot along the floor, and its feet skate at most half as much as the
+/// capture's (02_01: measured 0.4 against 1.03 mm per frame; 0.78 without the toe tips).
+#[test]
+fn the_feet_push_off_from_their_toes_and_skate_at_most_half_as_much_as_the_capture() {
+    let capture = fixture("02_01");
+    let out = run(&capture, &torque(true), Record::default()).unwrap();
+    let sim = Simulation::new(
+        &capture,
+        &torque(true),
+        JointFrame { positions: capture.positions(0), rotations: Some(capture.rotations(0)), velocities: None },
+    )
+    .unwrap();
+    let plan = sim.plan();
+    let toed: Vec<&str> = plan.bodies.iter().filter(|b| b.toe.is_some()).map(|b| capture.names[b.joint].as_str()).collect();
+    assert_eq!(toed, ["LeftToeBase", "RightToeBase"], "the bodies ending at the balls of the feet");
+    for b in plan.bodies.iter().filter(|b| b.toe.is_some()) {
+        // Ahead of the ball of the foot (the capsule's end at its joint) by about the toes'
+        // length, half the foot's bone in CMU's rig.
+        let (BodyShape::Capsule { half, .. }, Some(toe)) = (b.shape, b.toe) else { panic!("a foot is a capsule") };
+        let (ahead, foot) = ((toe - half).dot(half.normalize()), 2.0 * half.length());
+        let name = &capture.names[b.joint];
+        assert!(ahead > 0.2 * foot, "{name}: the tip {ahead} ahead of the ball along a foot of {foot}");
+        assert!((toe - half).length() < 0.8 * foot, "{name}: the tip {} from the ball", (toe - half).length());
+    }
+    let p = out.metrics.plausibility.as_ref().expect("a ground");
+    assert!(p.sim.skate_mm <= 0.5 * p.capture.skate_mm, "skating {} mm per frame against the capture's {}", p.sim.skate_mm, p.capture.skate_mm);
+    assert!(p.sim.penetration_mm <= 1.0, "penetration {} mm", p.sim.penetration_mm);
 }
 
 #[test]

@@ -20,7 +20,7 @@
 pub mod contact_split;
 pub mod newton_euler;
 
-use crate::body_plan::{BodyPlan, BodyShape};
+use crate::body_plan::{BodyPlan, BodyShape, TOE_RADIUS_FRACTION};
 use crate::setup::RunSetup;
 use contact_split::{ContactPoint, SplitProblem, split_wrench};
 use glam::DVec3;
@@ -118,7 +118,7 @@ impl TorqueLaw {
     }
 
     /// The points where bodies with a ground collider touch the ground: each capsule end,
-    /// heel or sphere whose surface is within [`CONTACT_TOLERANCE`] of the plane, projected onto it.
+    /// heel, toe tip or sphere whose surface is within [`CONTACT_TOLERANCE`] of the plane, projected onto it.
     /// `poses[i]` is body `i`'s (origin, rotation).
     /// A point counts only where the capture's pose stands there too (see
     /// [`TARGET_CONTACT_HEIGHT`]): `targets[i]` and `next_targets[i]` are body `i`'s target
@@ -140,17 +140,20 @@ impl TorqueLaw {
                 BodyShape::Capsule { half, .. } => vec![half, -half],
                 BodyShape::Sphere { .. } => vec![glam::Vec3::ZERO],
             };
-            let mut ends: Vec<DVec3> = own.into_iter().chain(b.branches.iter().map(|br| br.end)).map(|p| p.as_dvec3()).collect();
-            ends.extend(b.heel.map(|h| h.as_dvec3()));
-            for end in &ends {
-                let p = origin + rotation * *end;
-                let gap = g.normal.dot(p) - g.height - self.radius;
-                let target = at(&targets[i], *end);
-                let target_gap = g.normal.dot(target) - g.height - self.radius;
-                let target_speed = (at(&next_targets[i], *end) - target).length() / dt;
+            // Each end with the radius of the shape there: the toe tip's ball is smaller.
+            let mut ends: Vec<(DVec3, f64)> =
+                own.into_iter().chain(b.branches.iter().map(|br| br.end)).map(|p| (p.as_dvec3(), self.radius)).collect();
+            ends.extend(b.heel.map(|h| (h.as_dvec3(), self.radius)));
+            ends.extend(b.toe.map(|t| (t.as_dvec3(), self.radius * f64::from(TOE_RADIUS_FRACTION))));
+            for &(end, radius) in &ends {
+                let p = origin + rotation * end;
+                let gap = g.normal.dot(p) - g.height - radius;
+                let target = at(&targets[i], end);
+                let target_gap = g.normal.dot(target) - g.height - radius;
+                let target_speed = (at(&next_targets[i], end) - target).length() / dt;
                 let standing = target_gap < self.target_height && target_speed < self.target_speed;
                 if gap < g.tolerance && standing {
-                    out.push(ContactPoint { body: i, point: p - (gap + self.radius) * g.normal });
+                    out.push(ContactPoint { body: i, point: p - (gap + radius) * g.normal });
                 }
             }
         }
