@@ -555,7 +555,7 @@ pub fn toe_point(body: &BodySpec, capture: &PreparedCapture, setup: &RunSetup) -
     let (base, toe) = (body.base?, body.joint);
     let end = capture.end_site[toe]?;
     let is_foot = |j: usize| Segment::of_joint(&capture.names[j]) == Segment::Foot;
-    if !is_foot(base) || capture.parent.iter().any(|&p| p == Some(toe)) {
+    if !is_foot(base) || capture.parent.contains(&Some(toe)) {
         return None;
     }
     let floor = ground.floor;
