@@ -537,17 +537,22 @@ pub fn heel_point(body: &BodySpec, capture: &PreparedCapture, setup: &RunSetup) 
 
 /// The radius of a foot's toe-tip ball ([`BodySpec::toe`]) as a fraction of the foot's. A ball
 /// as wide as the foot caught the floor in the swing: CMU 131_01's torque figure stumbled
-/// (18 mm of penetration, its residual-off run down from 993 frames to 322); at 0.3, 5 mm and
-/// all 993.
+/// (18 mm of penetration, its residual-off run down from 993 frames to 322); at 0.3, 3.4 mm
+/// and all 993.
 pub const TOE_RADIUS_FRACTION: f32 = 0.3;
+
+/// An End Site shorter than this fraction of its foot bone is a marker, not toes: no toe tip
+/// (iClone's, Leeds' and fairmotion's re-exports end their feet with zero-length End Sites).
+pub const MIN_TOE_FRACTION: f64 = 0.1;
 
 /// Where a foot's toes end, in the foot body's frame: the toes' length (the End Site OFFSET of
 /// the body's joint) ahead of the ball of the foot along the foot's heading, at the frame where
-/// the ankle is lowest (the foot flat, as for [`heel_point`]).
-/// Only for a foot-class body whose joint has no joint below it but an End Site (CMU's foot
-/// ends at `ToeBase`, and its End Site is the toes, about half the foot's length further);
-/// without it a foot pushes off from the ball of the foot, which then slides along the floor
-/// at every toe-off (02_01: 0.78 mm of skating per frame, 0.45 with the toes; docs/results.md,
+/// the ankle is lowest (the foot flat, as for [`heel_point`]), the tip's ball level with the
+/// sole. Only for the first foot segment below the shank (as for the heel), when its joint has
+/// no joint below it but an End Site at least [`MIN_TOE_FRACTION`] of the bone long: CMU's foot
+/// ends at `ToeBase`, and its End Site is the toes, about half the foot's length further.
+/// Without it the foot pushes off from the ball of the foot, which then slides along the floor
+/// at every toe-off (02_01: 0.78 mm of skating per frame, 0.4 with the toes; docs/results.md,
 /// section 6). Only with a ground. (Posing the End Site as the capture poses the toes at that
 /// frame put the tip 1.5 cm under the ball of the foot on 12_01 and 1 cm above it on 02_01.)
 pub fn toe_point(body: &BodySpec, capture: &PreparedCapture, setup: &RunSetup) -> Option<Vec3> {
@@ -555,7 +560,8 @@ pub fn toe_point(body: &BodySpec, capture: &PreparedCapture, setup: &RunSetup) -
     let (base, toe) = (body.base?, body.joint);
     let end = capture.end_site[toe]?;
     let is_foot = |j: usize| Segment::of_joint(&capture.names[j]) == Segment::Foot;
-    if !is_foot(base) || capture.parent.contains(&Some(toe)) {
+    let first_foot_segment = is_foot(base) && !capture.parent[base].is_some_and(is_foot);
+    if !first_foot_segment || capture.parent.contains(&Some(toe)) || end.length() < MIN_TOE_FRACTION * capture.bone_offset[toe].length() {
         return None;
     }
     let floor = ground.floor;
@@ -563,7 +569,7 @@ pub fn toe_point(body: &BodySpec, capture: &PreparedCapture, setup: &RunSetup) -
         setup.frames.clone().min_by(|&a, &b| floor.height_of(capture.positions(a)[base]).total_cmp(&floor.height_of(capture.positions(b)[base])))?;
     let (p, r) = (capture.positions(k), capture.rotations(k));
     let bone = p[toe] - p[base];
-    let heading = (bone - bone.dot(floor.normal) * floor.normal).normalize_or_zero();
+    let heading = (bone - bone.dot(floor.normal) * floor.normal).try_normalize()?;
     // The toes lie flat when the foot does: the tip is the toes' length ahead of the ball of
     // the foot along the foot's heading, its ball's bottom level with the foot capsule's.
     let radius = f64::from(body.shape.radius()) / setup.space.scale;

@@ -282,11 +282,11 @@ pub const DEFAULT_BODY_MASS: f64 = 70.0;
 
 /// The default target smoothing of the `torque` controller (seconds): a Gaussian of 35 ms
 /// standard deviation (half power at 3.8 Hz) cuts the second-difference noise of a 120 fps
-/// capture by well over an order of magnitude, so the link motors stop chasing it: on the
-/// shared walks, at the 960 Hz physics rate, the stance feet skate about half as much as with
-/// 1/60 s (02_01 0.78 against 1.44 mm per frame; 12_01 1.11 against 1.91) and the residual
-/// falls by a third to a half, while the mean joint error stays within 1 mm of what it was on
-/// the walks (docs/results.md, section 6).
+/// capture by well over an order of magnitude, so the link motors stop chasing it. With the
+/// 960 Hz physics rate, against 480 Hz and 1/60 s: the stance feet of the shared walks skate
+/// about half as much (02_01 0.78 against 1.44 mm per frame; 12_01 1.11 against 1.91) and the
+/// residual falls by a third to a half, for a mean joint error up to 2 mm higher (01_01 4.5 →
+/// 6.2 mm; docs/results.md, section 6).
 pub const TORQUE_DEFAULT_SMOOTHING: f64 = 0.035;
 
 impl SimConfig {

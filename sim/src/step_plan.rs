@@ -12,7 +12,8 @@ pub const DEMANDING_ACCELERATION: f32 = 98.1;
 /// them within 3 mm, 8 within 0.7 mm). 960 Hz rather than 480: with the wider target smoothing
 /// ([`crate::config::TORQUE_DEFAULT_SMOOTHING`]) it halves the walks' foot skating and residual
 /// (02_01: 1.44 → 0.78 mm per frame, 2.7 → 1.2 % of the weight; docs/results.md, section 6), for
-/// 1.3–1.5× the run's time; 1920 Hz gives nothing more. A rate, not a count per frame: a 30 fps
+/// about 1.3–2× the run's time (01_01's torque run 54–59× real time on 2026-12-21, 29–32× on
+/// 2026-12-22); 1920 Hz gives nothing more. A rate, not a count per frame: a 30 fps
 /// capture takes 32 substeps a frame (with 4, `animdrawings_fair1_dab`'s torque figure diverged
 /// at frame 30). Only with adaptive substeps: `--substeps N` takes N, and [`MAX_SUBSTEPS`] caps
 /// it below 30 fps.
@@ -68,7 +69,7 @@ impl StepRule {
 }
 
 /// The substeps that keep a frame of `dt` seconds at or above [`TORQUE_MIN_STEP_RATE_HZ`]
-/// (4 at 120 fps, 8 at 60, 16 at 30).
+/// (8 at 120 fps, 16 at 60, 32 at 30).
 fn torque_min_substeps(dt: f64) -> usize {
     // Frame times are written rounded (0.0166667 for 1/60 s gives 16.00003): a count within
     // 0.1 % of a whole number is that number, not the next.

@@ -146,7 +146,7 @@ fn a_walk_is_carried_by_the_ground_with_a_small_residual() {
     let m = &out.metrics;
     assert_eq!(m.fell_at_frame, None);
     // The goals with margin: ≤ 25 mm mean error, ≤ 5 % of the weight as residual
-    // (measured 4.5 mm and 2.7 %; the bounds leave room for solver changes, not for a puppet,
+    // (measured 7.6 mm and 0.8 %; the bounds leave room for solver changes, not for a puppet,
     // which needs 100 %).
     assert!(m.mpjpe_mm < 25.0, "mean error {} mm", m.mpjpe_mm);
     assert!(m.external_wrench.force_mean_pct_weight < 10.0, "residual {} % of weight", m.external_wrench.force_mean_pct_weight);
@@ -194,6 +194,26 @@ fn the_feet_push_off_from_their_toes_and_skate_at_most_half_as_much_as_the_captu
     let p = out.metrics.plausibility.as_ref().expect("a ground");
     assert!(p.sim.skate_mm <= 0.5 * p.capture.skate_mm, "skating {} mm per frame against the capture's {}", p.sim.skate_mm, p.capture.skate_mm);
     assert!(p.sim.penetration_mm <= 1.0, "penetration {} mm", p.sim.penetration_mm);
+
+    // A zero-length End Site (re-exports write them) is a marker, not toes: no toe tip.
+    let path = format!("{}/../fixtures/bvh/02_01.bvh", env!("CARGO_MANIFEST_DIR"));
+    let mut text = std::fs::read_to_string(path).unwrap();
+    for toe in ["JOINT LeftToeBase", "JOINT RightToeBase"] {
+        let at = text.find(toe).unwrap();
+        let site = at + text[at..].find("End Site").unwrap();
+        let offset = site + text[site..].find("OFFSET").unwrap();
+        let line_end = offset + text[offset..].find('\n').unwrap();
+        text.replace_range(offset..line_end, "OFFSET 0 0 0");
+    }
+    let markers = PreparedCapture::new(&Capture::from_bvh(Bvh::parse(text.as_bytes(), "markers.bvh").unwrap(), CaptureOptions::default()));
+    assert_eq!(markers.end_site[markers.names.iter().position(|n| n == "LeftToeBase").unwrap()], Some(DVec3::ZERO));
+    let sim = Simulation::new(
+        &markers,
+        &torque(true),
+        JointFrame { positions: markers.positions(0), rotations: Some(markers.rotations(0)), velocities: None },
+    )
+    .unwrap();
+    assert!(sim.plan().bodies.iter().all(|b| b.toe.is_none()), "no toes on zero-length End Sites");
 }
 
 #[test]
@@ -206,9 +226,10 @@ fn the_floor_is_fitted_through_the_stance_feet_and_the_capture_stands_on_it() {
     assert_eq!(out.info.floor_fit, Some(mocapsim_sim::FloorSource::Stance));
     let p = out.metrics.plausibility.as_ref().unwrap();
     assert!(p.capture.penetration_mm < 2.0 && p.capture.float_mm < 10.0, "{p:?}");
-    // The ground holds the feet: about a millimetre deep (measured 0.4 mm; 7 mm with Rapier's
-    // default contact spring). They skate more than the capture's (measured 1.4 vs 1.0 mm per
-    // frame); the bound catches a foot that slides freely (tens of mm per frame).
+    // The ground holds the feet: about a millimetre deep (measured 0.0 mm with the toe tips,
+    // 0.4 before; 7 mm with Rapier's default contact spring). They skate less than the
+    // capture's (measured 0.4 vs 1.0 mm per frame; the test of the toe tips holds half); this
+    // bound catches a foot that slides freely (tens of mm per frame).
     assert!(p.sim.penetration_mm < 1.5, "{p:?}");
     assert!(p.sim.skate_mm < 8.0 * p.capture.skate_mm.max(0.5), "{p:?}");
 }
@@ -217,7 +238,7 @@ fn the_floor_is_fitted_through_the_stance_feet_and_the_capture_stands_on_it() {
 /// every axis (`link_motor_inertia` in `sim/src/world.rs`). With Rapier's acceleration-based
 /// motors a leg twisted freely about its long axes, so a swinging foot landed turned and its
 /// ankle wrestled friction through stance: the foot skidded (02_01's skating 3.5 mm per frame,
-/// 1.5 now). Measured on this test's frames: 5.7° now; 11.4° with the old motors and today's
+/// 1.5 after, 0.4 with the toe tips of 2026-12-22). Measured on this test's frames (2026-12-21): 5.7°; 11.4° with the old motors and today's
 /// contact split (16.8° with neither change), 34° with force-based gains left on Rapier's
 /// acceleration-based model.
 #[test]
