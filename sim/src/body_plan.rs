@@ -31,9 +31,10 @@
 
 use crate::anthropometry::{Segment, segment_masses};
 use crate::config::{BodyModel, ControllerKind, DEFAULT_SEGMENT_MASS};
+use crate::floor::FloorPlane;
 use crate::prepared::PreparedCapture;
 use crate::setup::{ConfigError, RunSetup};
-use glam::Vec3;
+use glam::{DVec3, Vec3};
 
 /// With the `pd` controller tracking every body, a body whose target never comes within this
 /// fraction of the figure's height of the floor cannot touch it (its tracking error is below a
@@ -512,27 +513,55 @@ fn anthropometric_masses(bodies: &mut [BodySpec], capture: &PreparedCapture, set
     }
 }
 
-/// Where a foot's heel is, in the foot body's frame: the point on the floor under its ankle
-/// at the frame where the ankle is lowest (the foot flat in stance). Only for the first foot
+/// A foot body's flat-foot pose: the frame where its ankle is lowest (the foot flat in
+/// stance), where [`heel_point`] and [`toe_point`] place their balls. Only for the first foot
 /// segment below the shank (its bone starts at a joint of the foot class whose parent is not
 /// one), and only with a ground.
-pub fn heel_point(body: &BodySpec, capture: &PreparedCapture, setup: &RunSetup) -> Option<Vec3> {
-    let ground = setup.ground?;
-    let ankle = body.base?;
-    let is_foot = |j: usize| Segment::of_joint(&capture.names[j]) == Segment::Foot;
-    if !is_foot(ankle) || capture.parent[ankle].is_some_and(is_foot) {
-        return None;
+struct FlatFoot<'a> {
+    capture: &'a PreparedCapture,
+    floor: FloorPlane,
+    scale: f64,
+    /// The frame, the ankle (the body's base joint) and the body's own joint.
+    frame: usize,
+    ankle: usize,
+    joint: usize,
+}
+
+impl<'a> FlatFoot<'a> {
+    fn of(body: &BodySpec, capture: &'a PreparedCapture, setup: &RunSetup) -> Option<FlatFoot<'a>> {
+        let floor = setup.ground?.floor;
+        let ankle = body.base?;
+        let is_foot = |j: usize| Segment::of_joint(&capture.names[j]) == Segment::Foot;
+        if !is_foot(ankle) || capture.parent[ankle].is_some_and(is_foot) {
+            return None;
+        }
+        let height = |k: usize| floor.height_of(capture.positions(k)[ankle]);
+        let frame = setup.frames.clone().min_by(|&a, &b| height(a).total_cmp(&height(b)))?;
+        Some(FlatFoot { capture, floor, scale: setup.space.scale, frame, ankle, joint: body.joint })
     }
-    let floor = ground.floor;
-    let k = setup
-        .frames
-        .clone()
-        .min_by(|&a, &b| floor.height_of(capture.positions(a)[ankle]).total_cmp(&floor.height_of(capture.positions(b)[ankle])))?;
-    let p = capture.positions(k);
-    let heel = p[ankle] - floor.height_of(p[ankle]) * floor.normal;
-    let origin = (p[ankle] + p[body.joint]) * 0.5;
-    let local = capture.rotations(k)[ankle].inverse() * ((heel - origin) * setup.space.scale);
-    Some(local.as_vec3())
+
+    /// Joint positions at the flat-foot frame (file units).
+    fn positions(&self) -> &[DVec3] {
+        self.capture.positions(self.frame)
+    }
+
+    /// A point at the flat-foot frame (file units) in the body's frame (simulation units):
+    /// origin at the bone's midpoint, turned as the ankle is.
+    fn local(&self, point: DVec3) -> Vec3 {
+        let p = self.positions();
+        let origin = (p[self.ankle] + p[self.joint]) * 0.5;
+        (self.capture.rotations(self.frame)[self.ankle].inverse() * ((point - origin) * self.scale)).as_vec3()
+    }
+}
+
+/// Where a foot's heel is, in the foot body's frame: the point on the floor under its ankle
+/// at the flat-foot frame (the frame where the ankle is lowest, the foot flat in stance). Only
+/// for the first foot segment below the shank (its bone starts at a joint of the foot class
+/// whose parent is not one), and only with a ground.
+pub fn heel_point(body: &BodySpec, capture: &PreparedCapture, setup: &RunSetup) -> Option<Vec3> {
+    let foot = FlatFoot::of(body, capture, setup)?;
+    let ankle = foot.positions()[foot.ankle];
+    Some(foot.local(ankle - foot.floor.height_of(ankle) * foot.floor.normal))
 }
 
 /// The radius of a foot's toe-tip ball ([`BodySpec::toe`]) as a fraction of the foot's. A ball
@@ -556,26 +585,19 @@ pub const MIN_TOE_FRACTION: f64 = 0.1;
 /// section 6). Only with a ground. (Posing the End Site as the capture poses the toes at that
 /// frame put the tip 1.5 cm under the ball of the foot on 12_01 and 1 cm above it on 02_01.)
 pub fn toe_point(body: &BodySpec, capture: &PreparedCapture, setup: &RunSetup) -> Option<Vec3> {
-    let ground = setup.ground?;
-    let (base, toe) = (body.base?, body.joint);
+    let toe = body.joint;
     let end = capture.end_site[toe]?;
-    let is_foot = |j: usize| Segment::of_joint(&capture.names[j]) == Segment::Foot;
-    let first_foot_segment = is_foot(base) && !capture.parent[base].is_some_and(is_foot);
-    if !first_foot_segment || capture.parent.contains(&Some(toe)) || end.length() < MIN_TOE_FRACTION * capture.bone_offset[toe].length() {
+    if capture.parent.contains(&Some(toe)) || end.length() < MIN_TOE_FRACTION * capture.bone_offset[toe].length() {
         return None;
     }
-    let floor = ground.floor;
-    let k =
-        setup.frames.clone().min_by(|&a, &b| floor.height_of(capture.positions(a)[base]).total_cmp(&floor.height_of(capture.positions(b)[base])))?;
-    let (p, r) = (capture.positions(k), capture.rotations(k));
-    let bone = p[toe] - p[base];
-    let heading = (bone - bone.dot(floor.normal) * floor.normal).try_normalize()?;
+    let foot = FlatFoot::of(body, capture, setup)?;
+    let (p, normal) = (foot.positions(), foot.floor.normal);
+    let bone = p[toe] - p[foot.ankle];
+    let heading = (bone - bone.dot(normal) * normal).try_normalize()?;
     // The toes lie flat when the foot does: the tip is the toes' length ahead of the ball of
     // the foot along the foot's heading, its ball's bottom level with the foot capsule's.
-    let radius = f64::from(body.shape.radius()) / setup.space.scale;
-    let tip = p[toe] + heading * end.length() - f64::from(1.0 - TOE_RADIUS_FRACTION) * radius * floor.normal;
-    let origin = (p[base] + p[toe]) * 0.5;
-    Some((r[base].inverse() * ((tip - origin) * setup.space.scale)).as_vec3())
+    let radius = f64::from(body.shape.radius()) / foot.scale;
+    Some(foot.local(p[toe] + heading * end.length() - f64::from(1.0 - TOE_RADIUS_FRACTION) * radius * normal))
 }
 
 /// The lightest body the anthropometric split makes, as a fraction of the figure's mass:

@@ -105,14 +105,19 @@ pub fn link_motor_inertia(child: &BodySpec) -> f32 {
     0.5 * mass_properties(child).principal_inertia().max_element()
 }
 
-/// The body's colliders: its shape, and a capsule per branch of a compound.
+/// The body's colliders: its shape, a capsule per branch of a compound, and a foot's heel and
+/// toe-tip balls.
 fn colliders(spec: &BodySpec) -> Vec<ColliderBuilder> {
     let radius = spec.shape.radius();
     let own = match spec.shape {
         BodyShape::Sphere { .. } => ColliderBuilder::ball(radius),
         BodyShape::Capsule { half, .. } => ColliderBuilder::capsule_from_endpoints(-half, half, radius),
     };
-    std::iter::once(own).chain(spec.branches.iter().map(|br| ColliderBuilder::capsule_from_endpoints(spec.base_point(), br.end, radius))).collect()
+    let branches = spec.branches.iter().map(|br| ColliderBuilder::capsule_from_endpoints(spec.base_point(), br.end, radius));
+    let foot = matches!(spec.shape, BodyShape::Capsule { .. });
+    let heel = spec.heel.filter(|_| foot).map(|at| ColliderBuilder::ball(radius).translation(at));
+    let toe = spec.toe.filter(|_| foot).map(|at| ColliderBuilder::ball(radius * TOE_RADIUS_FRACTION).translation(at));
+    std::iter::once(own).chain(branches).chain(heel).chain(toe).collect()
 }
 
 impl SkeletonWorld {
@@ -168,18 +173,6 @@ impl SkeletonWorld {
             if let Some(ground) = setup.ground.filter(|_| spec.ground_contact) {
                 for c in colliders(spec) {
                     physics.insert_collider(c.density(0.0).friction(ground.friction).collision_groups(BODY_GROUPS), Some(h));
-                }
-                if let (Some(heel), BodyShape::Capsule { radius, .. }) = (spec.heel, spec.shape) {
-                    let ball = ColliderBuilder::ball(radius).translation(heel).density(0.0).friction(ground.friction).collision_groups(BODY_GROUPS);
-                    physics.insert_collider(ball, Some(h));
-                }
-                if let (Some(toe), BodyShape::Capsule { radius, .. }) = (spec.toe, spec.shape) {
-                    let ball = ColliderBuilder::ball(radius * TOE_RADIUS_FRACTION)
-                        .translation(toe)
-                        .density(0.0)
-                        .friction(ground.friction)
-                        .collision_groups(BODY_GROUPS);
-                    physics.insert_collider(ball, Some(h));
                 }
             }
             physics.bodies[h].recompute_mass_properties_from_colliders(&physics.colliders);
