@@ -165,6 +165,23 @@ fn a_walk_is_carried_by_the_ground_with_a_small_residual() {
     assert!((out.info.body_mass - 70.0).abs() < 1.0, "{} kg", out.info.body_mass);
 }
 
+/// A run's stance hides from the contact plan's capture limits: the target smoothing blurs its
+/// short stances into the swing, and its floor is not one height. Where the capture stands
+/// nowhere, the plan falls back to the body ends near the ground, so the legs carry the run
+/// instead of the residual (141_02: measured 5.1 % of the weight, 51 % without the fallback),
+/// and with the residual off the figure runs the whole capture (86 of 111 frames without it).
+#[test]
+fn a_run_is_carried_by_the_ground_where_its_stance_hides_from_the_capture() {
+    let capture = fixture("141_02");
+    let m = run(&capture, &torque(true), Record::default()).unwrap().metrics;
+    assert!(m.external_wrench.force_mean_pct_weight < 10.0, "residual {} % of weight", m.external_wrench.force_mean_pct_weight);
+    assert!(m.contact.mean_pct_weight > 90.0, "ground carried {} %", m.contact.mean_pct_weight);
+    assert!(m.mpjpe_mm < 25.0, "mean error {} mm", m.mpjpe_mm);
+    let off = run(&capture, &torque(false), Record::default()).unwrap().metrics;
+    assert_eq!(off.fell_at_frame, None, "fell at {:?}", off.fell_at_frame);
+    assert_eq!(off.frames, 111);
+}
+
 /// CMU's foot bone ends at the ball of the foot (`ToeBase`); the toes are its End Site. The
 /// feet get a toe tip there, so the figure rolls over its toes at toe-off instead of dragging
 /// the ball of the foot along the floor, and its feet skate at most half as much as the
@@ -340,8 +357,8 @@ fn a_fall_stops_only_a_torque_run() {
     let m = run(&capture, &lagging, Record::default()).unwrap().metrics;
     assert!(m.fell_at_frame.is_some(), "the root should be more than 0.5 m off");
     assert_eq!(m.frames, 111, "a paper run goes on to the end");
-    // A torque run without residual on a run capture falls and stops there.
-    let m = run(&capture, &torque(false), Record::default()).unwrap().metrics;
-    let fell = m.fell_at_frame.expect("141_02 falls without a residual");
+    // A torque run with neither residual nor ground falls and stops there.
+    let m = run(&capture, &SimConfig { ground: false, ..torque(false) }, Record::default()).unwrap().metrics;
+    let fell = m.fell_at_frame.expect("141_02 falls without a residual or a ground");
     assert_eq!(m.frames, fell - 1, "measured frames 2..=fell");
 }

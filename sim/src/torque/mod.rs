@@ -40,6 +40,24 @@ pub const TARGET_CONTACT_HEIGHT: f64 = 0.05;
 /// there (a trailing toe would be pressed into the floor and never lift).
 pub const TARGET_CONTACT_SPEED: f64 = 0.5;
 
+/// In a frame where the capture stands nowhere by the two limits above, the contact plan falls
+/// back to every end of a foot body (one with a heel or a toe tip) within this distance (m) of
+/// the ground in the simulation and in the capture…
+///
+/// A capture's stance can hide from those limits: a running foot's short stance is blurred
+/// into its swing by the target smoothing (CMU 141_02's planted feet move 0.2–0.9 m/s in the
+/// smoothed targets), and a capture's floor is not one height (141_02's feet stand 3–4 cm
+/// higher in its third stance than in its first). Left to the residual, those frames held the
+/// figure up: 51 % of the weight on 141_02. Offered as contacts, the legs push the figure onto
+/// the ground there instead (5.1 %; docs/results.md, section 6). Only where nothing stands, so a
+/// walk, which always has a standing foot, keeps its plan; and only feet: offered any body end,
+/// the Daz rigs' shins (their feet are leaves) tripped martial_04's harder kick (55.7 mm error,
+/// 122 % residual, against 8.7 mm and 10.5 % without the fallback).
+pub const FALLBACK_CONTACT_HEIGHT: f64 = 0.1;
+
+/// …and moving slower than this (m/s) in the capture: below a running swing foot's speed.
+pub const FALLBACK_CONTACT_SPEED: f64 = 3.0;
+
 /// What the law applied in one frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TorqueStep {
@@ -72,6 +90,8 @@ pub struct TorqueLaw {
     root: usize,
     target_height: f64,
     target_speed: f64,
+    fallback_height: f64,
+    fallback_speed: f64,
 }
 
 /// A body's transform: origin and orientation (simulation coordinates). One body's, not a
@@ -109,6 +129,8 @@ impl TorqueLaw {
             root: plan.root_body().unwrap_or(0),
             target_height: TARGET_CONTACT_HEIGHT * length_unit,
             target_speed: TARGET_CONTACT_SPEED * length_unit,
+            fallback_height: FALLBACK_CONTACT_HEIGHT * length_unit,
+            fallback_speed: FALLBACK_CONTACT_SPEED * length_unit,
         }
     }
 
@@ -121,8 +143,9 @@ impl TorqueLaw {
     /// heel, toe tip or sphere whose surface is within [`CONTACT_TOLERANCE`] of the plane, projected onto it.
     /// `poses[i]` is body `i`'s (origin, rotation).
     /// A point counts only where the capture's pose stands there too (see
-    /// [`TARGET_CONTACT_HEIGHT`]): `targets[i]` and `next_targets[i]` are body `i`'s target
-    /// poses at this frame and the next, `dt` the frame time.
+    /// [`TARGET_CONTACT_HEIGHT`]); where it stands nowhere, the points near the ground in both
+    /// count (see [`FALLBACK_CONTACT_HEIGHT`]). `targets[i]` and `next_targets[i]` are body
+    /// `i`'s target poses at this frame and the next, `dt` the frame time.
     pub fn contact_points(
         &self,
         plan: &BodyPlan,
@@ -133,7 +156,7 @@ impl TorqueLaw {
     ) -> Vec<ContactPoint> {
         let Some(g) = self.ground else { return Vec::new() };
         let at = |pose: &BodyTransform, end: DVec3| pose.0 + pose.1 * end;
-        let mut out = Vec::new();
+        let (mut standing, mut fallback) = (Vec::new(), Vec::new());
         for (i, b) in plan.bodies.iter().enumerate().filter(|(_, b)| b.ground_contact) {
             let (origin, rotation) = poses[i];
             let own = match b.shape {
@@ -151,13 +174,19 @@ impl TorqueLaw {
                 let target = at(&targets[i], end);
                 let target_gap = g.normal.dot(target) - g.height - radius;
                 let target_speed = (at(&next_targets[i], end) - target).length() / dt;
-                let standing = target_gap < self.target_height && target_speed < self.target_speed;
-                if gap < g.tolerance && standing {
-                    out.push(ContactPoint { body: i, point: p - (gap + radius) * g.normal });
+                let contact = ContactPoint { body: i, point: p - (gap + radius) * g.normal };
+                if gap < g.tolerance && target_gap < self.target_height && target_speed < self.target_speed {
+                    standing.push(contact);
+                } else if (b.heel.is_some() || b.toe.is_some())
+                    && gap < self.fallback_height
+                    && target_gap < self.fallback_height
+                    && target_speed < self.fallback_speed
+                {
+                    fallback.push(contact);
                 }
             }
         }
-        out
+        if standing.is_empty() { fallback } else { standing }
     }
 
     /// The controls for one frame: `needs` per body, the world point of each link, the
