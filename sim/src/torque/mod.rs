@@ -40,22 +40,27 @@ pub const TARGET_CONTACT_HEIGHT: f64 = 0.05;
 /// there (a trailing toe would be pressed into the floor and never lift).
 pub const TARGET_CONTACT_SPEED: f64 = 0.5;
 
-/// In a frame where the capture stands nowhere by the two limits above, the contact plan falls
-/// back to every end of a foot body (one with a heel or a toe tip) within this distance (m) of
-/// the ground in the simulation and in the capture…
+/// In a frame where no body end passes the contact test (its simulated point within
+/// [`CONTACT_TOLERANCE`] of the ground, the capture's within the two limits above), the plan
+/// falls back to every end of a foot body (one with a heel or a toe tip) within this distance
+/// (m, scaled with the figure as the others are) of the ground in the simulation and in the
+/// capture…
 ///
 /// A capture's stance can hide from those limits: a running foot's short stance is blurred
 /// into its swing by the target smoothing (CMU 141_02's planted feet move 0.2–0.9 m/s in the
 /// smoothed targets), and a capture's floor is not one height (141_02's third stance stands
-/// 3–4 cm above the fitted floor, so the figure's foot hovers there). Left to the residual,
+/// 3–4 cm above the fitted floor, so the figure's foot hovers there with the capture's and
+/// fails the simulated 3 cm). Left to the residual,
 /// those frames held the figure up: 51 % of the weight on 141_02. Offered as contacts, the legs
 /// push the figure onto the ground there instead (5.1 %; docs/results.md, section 6). Only
-/// where nothing stands, so a walk, which always has a standing foot, keeps its plan; and only
+/// where nothing passes, so a walk whose stance the test sees in every frame (02_01, 12_01)
+/// keeps its plan; and only
 /// feet: offered any body end, the Daz rigs' shins (their feet are leaves) tripped martial_04's
 /// harder kick (55.7 mm error, 122 % residual, against 8.7 mm and 10.5 % without the fallback).
 pub const FALLBACK_CONTACT_HEIGHT: f64 = 0.1;
 
-/// …and moving slower than this (m/s) in the capture: below a running swing foot's speed.
+/// …and moving slower than this (m/s, scaled with the figure) in the capture: below a running
+/// swing foot's speed.
 pub const FALLBACK_CONTACT_SPEED: f64 = 3.0;
 
 /// What the law applied in one frame.
@@ -140,11 +145,13 @@ impl TorqueLaw {
     }
 
     /// The points where bodies with a ground collider touch the ground: each capsule end,
-    /// heel, toe tip or sphere whose surface is within [`CONTACT_TOLERANCE`] of the plane, projected onto it.
+    /// heel, toe tip or sphere whose surface is within [`CONTACT_TOLERANCE`] of the plane (in a
+    /// fallback frame, a foot's ends within [`FALLBACK_CONTACT_HEIGHT`]), projected onto it.
     /// `poses[i]` is body `i`'s (origin, rotation).
     /// A point counts only where the capture's pose stands there too (see
-    /// [`TARGET_CONTACT_HEIGHT`]); where it stands nowhere, the points near the ground in both
-    /// count (see [`FALLBACK_CONTACT_HEIGHT`]). `targets[i]` and `next_targets[i]` are body
+    /// [`TARGET_CONTACT_HEIGHT`]); where no point passes, the feet's points near the ground in
+    /// both that move slower than [`FALLBACK_CONTACT_SPEED`] count (see
+    /// [`FALLBACK_CONTACT_HEIGHT`]). `targets[i]` and `next_targets[i]` are body
     /// `i`'s target poses at this frame and the next, `dt` the frame time.
     pub fn contact_points(
         &self,
