@@ -34,7 +34,8 @@ fn only_the_root_gets_an_external_force_and_torques_come_in_pairs() {
     for residual in [true, false] {
         let config = torque(residual);
         let mut checked = 0;
-        // With the residual off the figure falls after about 40 frames of 02_01.
+        // 35 frames with the residual off keep the test short (the figure walks the whole of
+        // 02_01 now; it fell after about 40 frames when this test was written).
         simulate_frames(&capture, &config, if residual { 120 } else { 35 }, |sim| {
             let plan = sim.plan();
             let root = plan.root_body().unwrap();
