@@ -8,7 +8,7 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 bin=${MOCAPSIM_BIN:-${CARGO_TARGET_DIR:-$here/target}/release/mocapsim}
 data=$(realpath "$here/../shared/data/bvh")
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-echo "| file | fps | residual on: mm / residual % weight / ground % / gap mm / pen mm / skate sim/capture mm / × real time | residual off: frames survived / mm |"
+echo "| file | fps | residual on: mm / residual % weight / ground % / gap mm / pen mm (frames below) / skate sim/capture mm / × real time | residual off: frames survived / mm |"
 echo "|---|---|---|---|"
 for f in cmu/variants/002_03_iclone_ccbase cmu/01_01 cmu/01_14 cmu/02_01 cmu/variants/02_01_leeds_reexport \
   cmu/variants/05_06_leeds_reexport cmu/12_01 cmu/variants/131_01_3dsmax cmu/variants/131_03_3dsmax cmu/141_02 \
@@ -34,8 +34,8 @@ elif off['fell_at_frame'] is not None:
 else:
     survived = 'all %d' % off['frames']
 div = ' (diverged at %d)' % on['diverged_at_frame'] if on['diverged'] else ''
-print('| %s | %d | %.1f / %.1f / %.0f / %s / %.1f / %.1f/%.1f / %.0f×%s | %s / %.1f |' % (
+print('| %s | %d | %.1f / %.1f / %.0f / %s / %.1f (%d) / %.1f/%.1f / %.0f×%s | %s / %.1f |' % (
     name, fps, on['mpjpe_mm'], on['external_wrench']['force_mean_pct_weight'], on['contact']['mean_pct_weight'], gap(on),
-    p['penetration_mm'], p['skate_mm'], c['skate_mm'], speed, div, survived, off['mpjpe_mm']))
+    p['penetration_mm'], p['penetration_frames'], p['skate_mm'], c['skate_mm'], speed, div, survived, off['mpjpe_mm']))
 PY
 done

@@ -28,7 +28,7 @@ fn a_torque_run_writes_the_physical_metrics() {
         assert!(m["external_wrench"][key].is_number(), "external_wrench.{key} in {m}");
     }
     for who in ["sim", "capture"] {
-        for key in ["penetration_mm", "float_mm", "skate_mm"] {
+        for key in ["penetration_mm", "penetration_frames", "penetration_max_mm", "float_mm", "skate_mm"] {
             assert!(m["plausibility"][who][key].is_number(), "plausibility.{who}.{key}");
         }
     }

@@ -42,6 +42,13 @@ pub struct ContactMetrics {
 pub struct PlausibilityStats {
     /// Mean depth of the lowest joint below the floor over the frames where it is below, mm.
     pub penetration_mm: f64,
+    /// The frames [`PlausibilityStats::penetration_mm`] averages over: those where the lowest
+    /// joint is below the floor. A few landings can make a large mean of a handful of frames.
+    #[serde(default)]
+    pub penetration_frames: usize,
+    /// The lowest joint's deepest point below the floor over the run, mm (0 when it never is).
+    #[serde(default)]
+    pub penetration_max_mm: f64,
     /// Mean height of the lowest joint above the floor over the frames where it is above, mm.
     pub float_mm: f64,
     /// Mean horizontal move per frame of a foot joint within [`SKATE_HEIGHT`] of the floor in
@@ -62,6 +69,7 @@ pub struct Plausibility {
 #[derive(Debug, Clone, Default)]
 struct MotionPlausibility {
     below: (f64, usize),
+    deepest: f64,
     above: (f64, usize),
     skate: (f64, usize),
     previous: Option<Vec<DVec3>>,
@@ -73,6 +81,7 @@ impl MotionPlausibility {
         if lowest < 0.0 {
             self.below.0 -= lowest;
             self.below.1 += 1;
+            self.deepest = self.deepest.max(-lowest);
         } else if lowest.is_finite() {
             self.above.0 += lowest;
             self.above.1 += 1;
@@ -93,7 +102,13 @@ impl MotionPlausibility {
 
     fn finish(&self, mm_per_unit: f64) -> PlausibilityStats {
         let mean = |(s, n): (f64, usize)| if n == 0 { 0.0 } else { s / n as f64 * mm_per_unit };
-        PlausibilityStats { penetration_mm: mean(self.below), float_mm: mean(self.above), skate_mm: mean(self.skate) }
+        PlausibilityStats {
+            penetration_mm: mean(self.below),
+            penetration_frames: self.below.1,
+            penetration_max_mm: self.deepest * mm_per_unit,
+            float_mm: mean(self.above),
+            skate_mm: mean(self.skate),
+        }
     }
 }
 
@@ -231,5 +246,29 @@ impl WrenchTracker {
             return (None, None, 0);
         }
         ((self.joint_sq[joint] / self.joint_samples[joint] as f64).sqrt().into(), Some(self.joint_peak[joint]), self.joint_limited[joint])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::FloorFit;
+    use mocapsim_bvh::UpAxis;
+
+    #[test]
+    fn penetration_is_the_mean_depth_over_the_frames_below_with_their_count_and_the_deepest() {
+        // Metre units, a level floor at 0; one joint; the capture stays 1 cm up.
+        let floor = FloorPlane::level(UpAxis::Y, 0.0, FloorFit::Lowest);
+        let mut t = PlausibilityTracker::new(floor, FigureJoints::All, Vec::new(), 1.0);
+        let up = DVec3::new(0.0, 0.01, 0.0);
+        for y in [0.01, -0.002, 0.005, -0.006] {
+            t.push(&[DVec3::new(0.0, y, 0.0)], &[up]);
+        }
+        let p = t.finish();
+        assert!((p.sim.penetration_mm - 4.0).abs() < 1e-9, "{p:?}");
+        assert_eq!(p.sim.penetration_frames, 2);
+        assert!((p.sim.penetration_max_mm - 6.0).abs() < 1e-9, "{p:?}");
+        assert!((p.sim.float_mm - 7.5).abs() < 1e-9, "{p:?}");
+        assert_eq!((p.capture.penetration_frames, p.capture.penetration_max_mm), (0, 0.0));
     }
 }

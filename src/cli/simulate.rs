@@ -173,12 +173,12 @@ fn print_table(out: &RunOutput, file: &Path) {
     println!("ground carried          {:.1} % of weight on average (max {:.1} %)", m.contact.mean_pct_weight, m.contact.max_pct_weight);
     if let Some(p) = &m.plausibility {
         println!(
-            "plausibility (sim)      penetration {:.2} mm, float {:.2} mm, skate {:.2} mm",
-            p.sim.penetration_mm, p.sim.float_mm, p.sim.skate_mm
+            "plausibility (sim)      penetration {:.2} mm ({} frames, deepest {:.1} mm), float {:.2} mm, skate {:.2} mm",
+            p.sim.penetration_mm, p.sim.penetration_frames, p.sim.penetration_max_mm, p.sim.float_mm, p.sim.skate_mm
         );
         println!(
-            "plausibility (capture)  penetration {:.2} mm, float {:.2} mm, skate {:.2} mm",
-            p.capture.penetration_mm, p.capture.float_mm, p.capture.skate_mm
+            "plausibility (capture)  penetration {:.2} mm ({} frames, deepest {:.1} mm), float {:.2} mm, skate {:.2} mm",
+            p.capture.penetration_mm, p.capture.penetration_frames, p.capture.penetration_max_mm, p.capture.float_mm, p.capture.skate_mm
         );
     }
     let limited: Vec<String> =
