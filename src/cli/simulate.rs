@@ -172,14 +172,12 @@ fn print_table(out: &RunOutput, file: &Path) {
     );
     println!("ground carried          {:.1} % of weight on average (max {:.1} %)", m.contact.mean_pct_weight, m.contact.max_pct_weight);
     if let Some(p) = &m.plausibility {
-        println!(
-            "plausibility (sim)      penetration {:.2} mm ({} frames, deepest {:.1} mm), float {:.2} mm, skate {:.2} mm",
-            p.sim.penetration_mm, p.sim.penetration_frames, p.sim.penetration_max_mm, p.sim.float_mm, p.sim.skate_mm
-        );
-        println!(
-            "plausibility (capture)  penetration {:.2} mm ({} frames, deepest {:.1} mm), float {:.2} mm, skate {:.2} mm",
-            p.capture.penetration_mm, p.capture.penetration_frames, p.capture.penetration_max_mm, p.capture.float_mm, p.capture.skate_mm
-        );
+        for (label, s) in [("(sim)    ", &p.sim), ("(capture)", &p.capture)] {
+            println!(
+                "plausibility {label}  penetration {:.2} mm ({} frames, deepest {:.1} mm), float {:.2} mm, skate {:.2} mm",
+                s.penetration_mm, s.penetration_frames, s.penetration_max_mm, s.float_mm, s.skate_mm
+            );
+        }
     }
     let limited: Vec<String> =
         m.joints.iter().filter(|j| j.torque_limited_frames > 0).map(|j| format!("{} ({} frames)", j.name, j.torque_limited_frames)).collect();

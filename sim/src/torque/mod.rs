@@ -50,13 +50,12 @@ pub const TARGET_CONTACT_SPEED: f64 = 0.5;
 /// into its swing by the target smoothing (CMU 141_02's planted feet move 0.2–0.9 m/s in the
 /// smoothed targets), and a capture's floor is not one height (141_02's third stance stands
 /// 3–4 cm above the fitted floor, so the figure's foot hovers there with the capture's and
-/// fails the simulated 3 cm). Left to the residual,
-/// those frames held the figure up: 51 % of the weight on 141_02. Offered as contacts, the legs
-/// push the figure onto the ground there instead (5.1 %; docs/results.md, section 6). Only
-/// where nothing passes, so a walk whose stance the test sees in every frame (02_01, 12_01)
-/// keeps its plan; and only
-/// feet: offered any body end, the Daz rigs' shins (their feet are leaves) tripped martial_04's
-/// harder kick (55.7 mm error, 122 % residual, against 8.7 mm and 10.5 % without the fallback).
+/// fails the simulated 3 cm). Left to the residual, those frames held the figure up: 51 % of
+/// the weight on 141_02. Offered as contacts, the legs push the figure onto the ground there
+/// instead (5.1 %; docs/results.md, section 6). Only where nothing passes, so a walk whose
+/// stance the test sees in every frame (02_01, 12_01) keeps its plan; and only feet: offered
+/// any body end, the Daz rigs' shins (their feet are leaves) tripped martial_04's harder kick
+/// (55.7 mm error, 122 % residual, against 8.7 mm and 10.5 % without the fallback).
 pub const FALLBACK_CONTACT_HEIGHT: f64 = 0.1;
 
 /// …and moving slower than this (m/s, scaled with the figure) in the capture: below a running
